@@ -1,0 +1,136 @@
+#include "coilsim/dds_profile.h"
+
+#include <memory>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace coilsim::dds {
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+
+namespace {
+
+Duration_t ToDuration(double seconds) {
+  const auto whole = static_cast<int32_t>(seconds);
+  const auto nanos = static_cast<uint32_t>((seconds - whole) * 1e9);
+  return Duration_t(whole, nanos);
+}
+
+}  // namespace
+
+bool ParseTransport(const std::string& text, Transport* out) {
+  if (text == "loopback") {
+    *out = Transport::kLoopback;
+    return true;
+  }
+  if (text == "lan") {
+    *out = Transport::kLan;
+    return true;
+  }
+  return false;
+}
+
+const char* TransportName(Transport transport) {
+  return transport == Transport::kLoopback ? "loopback" : "lan";
+}
+
+fdds::DomainParticipantQos MakeParticipantQos(const ParticipantOptions& options) {
+  fdds::DomainParticipantQos qos;
+  qos.name(options.name);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = ToDuration(options.lease_duration_s);
+  discovery.leaseDuration_announcementperiod = ToDuration(options.announcement_period_s);
+  if (options.transport == Transport::kLoopback) {
+    // UDP on the loopback interface only; discovery by unicast to the
+    // participant ports of 127.0.0.1. The default of 4 peers per locator
+    // would leave a fifth participant undiscovered (../shared/notes/fastdds.md),
+    // so the range covers 10 subscribers plus the server and the tools.
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    udp->maxInitialPeersRange = 32;
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(udp);
+    eprosima::fastrtps::rtps::Locator_t peer;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+    qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+    eprosima::fastrtps::rtps::Locator_t unicast;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(unicast, 127, 0, 0, 1);
+    qos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(unicast);
+    qos.wire_protocol().default_unicast_locator_list.push_back(unicast);
+  }
+  return qos;
+}
+
+std::string SessionPartition(const std::string& session) { return "coilsim." + session; }
+
+fdds::PublisherQos MakePublisherQos(const std::string& session) {
+  fdds::PublisherQos qos;
+  qos.partition().push_back(SessionPartition(session).c_str());
+  return qos;
+}
+
+fdds::SubscriberQos MakeSubscriberQos(const std::string& session) {
+  fdds::SubscriberQos qos;
+  qos.partition().push_back(SessionPartition(session).c_str());
+  return qos;
+}
+
+namespace {
+
+struct EndpointPolicy {
+  fdds::ReliabilityQosPolicyKind reliability;
+  fdds::DurabilityQosPolicyKind durability;
+  int32_t depth;
+};
+
+EndpointPolicy PolicyOf(TopicKind topic) {
+  switch (topic) {
+    case TopicKind::kState:
+      return {fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1};
+    case TopicKind::kMetrics:
+      return {fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 10};
+    case TopicKind::kScene:
+      return {fdds::RELIABLE_RELIABILITY_QOS, fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1};
+    case TopicKind::kCommand:
+      return {fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 64};
+    case TopicKind::kEvent:
+      return {fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 64};
+  }
+  return {fdds::RELIABLE_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS, 1};
+}
+
+template <typename Qos>
+void ApplyPolicy(TopicKind topic, Qos* qos) {
+  const EndpointPolicy policy = PolicyOf(topic);
+  qos->reliability().kind = policy.reliability;
+  qos->durability().kind = policy.durability;
+  qos->history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos->history().depth = policy.depth;
+  if (topic == TopicKind::kCommand) {
+    qos->liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    qos->liveliness().lease_duration = ToDuration(kCommandLivelinessLeaseS);
+  }
+}
+
+}  // namespace
+
+fdds::DataWriterQos MakeWriterQos(TopicKind topic) {
+  fdds::DataWriterQos qos;
+  ApplyPolicy(topic, &qos);
+  if (topic == TopicKind::kCommand) {
+    qos.liveliness().announcement_period = ToDuration(kCommandLivelinessLeaseS / 2.0);
+  }
+  // Large samples (wall meshes) are written asynchronously so a write never
+  // blocks the simulation loop on the network.
+  qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+fdds::DataReaderQos MakeReaderQos(TopicKind topic) {
+  fdds::DataReaderQos qos;
+  ApplyPolicy(topic, &qos);
+  return qos;
+}
+
+}  // namespace coilsim::dds

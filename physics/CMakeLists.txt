@@ -1,0 +1,17 @@
+# Coil mechanics and contacts. Depends on Eigen (and FCL for contacts) only:
+# no DDS, no threads, no clock.
+add_library(coilsim_physics STATIC
+  rotation.cc
+  rest_shape.cc
+  coil_model.cc
+  beam_element.cc
+  chain_assembly.cc
+  block_tridiagonal.cc
+  catheter.cc
+  statics.cc
+  sim.cc
+  free_motion.cc
+  step.cc
+  shape_compare.cc)
+target_include_directories(coilsim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(coilsim_physics PUBLIC Eigen3::Eigen PRIVATE coilsim_warnings)

@@ -1,0 +1,45 @@
+#pragma once
+// A symmetric block-tridiagonal matrix with 6x6 blocks: the tangent matrix of
+// a chain of beams (each node couples only with its two neighbours).
+// Factorisation and solves are O(n) block operations (block LDL^T, "Thomas"
+// algorithm with Cholesky-factored pivots); no dense matrix is ever formed.
+// All storage is sized once (Resize) and reused: Factorize and Solve do not
+// allocate.
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace coilsim::physics {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+class BlockTridiagonal {
+ public:
+  void Resize(int block_count);
+  int block_count() const { return static_cast<int>(diag_.size()); }
+  void SetZero();
+
+  Mat6& diag(int i) { return diag_[i]; }
+  const Mat6& diag(int i) const { return diag_[i]; }
+  // The block at (i, i + 1); block (i + 1, i) is its transpose.
+  Mat6& upper(int i) { return upper_[i]; }
+  const Mat6& upper(int i) const { return upper_[i]; }
+
+  // y = A x (x and y of size 6 * block_count).
+  void Multiply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const;
+
+  // Factorises A; returns false when a pivot block is not positive definite.
+  bool Factorize();
+  // Solves A x = b in place (b becomes x); needs a successful Factorize().
+  void Solve(Eigen::VectorXd* b) const;
+
+ private:
+  std::vector<Mat6> diag_;
+  std::vector<Mat6> upper_;
+  std::vector<Eigen::LLT<Mat6>> pivot_;  // Cholesky of the Schur complements S_i
+  std::vector<Mat6> gain_;              // G_i = S_i^-1 U_i
+};
+
+}  // namespace coilsim::physics

@@ -1,0 +1,30 @@
+#pragma once
+// The micro-catheter: a straight tube ending at a tip pose T. The part of the
+// coil not yet deployed is held straight on the catheter axis behind the tip.
+// Arc length s runs from the coil's distal end (node 0, which leaves first) to
+// its proximal end (node N, held by the pusher until detached). A node with
+// s_i >= s_deployed is inside: it sits at p_T + (s_deployed - s_i) z_T with
+// its frame d3 = -z_T (the wire runs back into the tube), rolled by the
+// catheter's roll angle about the axis.
+#include "physics/rotation.h"
+
+namespace coilsim::physics {
+
+struct CatheterPose {
+  Vec3 tip_position_m = Vec3::Zero();      // m, tip position in W
+  Quat tip_orientation = Quat::Identity();  // 1, tip frame to W; local z points out of the tip
+};
+
+struct CatheterState {
+  CatheterPose pose;
+  double roll_rad = 0.0;           // rad, rotation of the held coil about the axis
+  double deployed_length_m = 0.0;  // m, coil arc length outside the tip
+};
+
+Vec3 CatheterAxis(const CatheterPose& pose);
+// Position of the coil point of arc length s held in the catheter.
+Vec3 HeldPosition(const CatheterState& c, double arc_m);
+// Material frame of a coil node held in the catheter.
+Quat HeldFrame(const CatheterState& c);
+
+}  // namespace coilsim::physics

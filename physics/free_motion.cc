@@ -1,0 +1,115 @@
+#include "physics/free_motion.h"
+
+#include <cmath>
+
+namespace coilsim::physics {
+
+StepStatus FreeMotion(const SimModel& model, SimData* data) {
+  SimData& d = *data;
+  const CoilModel& cm = model.coils[d.active_coil];
+  CoilData& coil = d.coils[d.active_coil];
+  const int n = cm.node_count;
+  const double h = model.time_step_s;
+  const double alpha = cm.spec.rayleigh_mass_per_s;
+  const double beta = cm.spec.rayleigh_stiffness_s;
+
+  // K and F at the start of the step (the one linearisation).
+  BlockTridiagonal& a = d.system;
+  a.SetZero();
+  d.stats.elastic_energy_j = AssembleChain(cm, coil.pose, &d.force, &a);
+
+  // A = M (1/h^2 + alpha/h) + K (1 + beta/h);  b = p - F + M v / h.
+  const double k_scale = 1.0 + beta / h;
+  const double m_scale = 1.0 / (h * h) + alpha / h;
+  Eigen::VectorXd& b = d.rhs;
+  for (int i = 0; i < n; ++i) {
+    a.diag(i) *= k_scale;
+    if (i + 1 < n) a.upper(i) *= k_scale;
+    const Mat3 r = coil.pose.q[i].toRotationMatrix();
+    const Mat3 inertia = r * cm.node_inertia_kg_m2[i].asDiagonal() * r.transpose();
+    const double mass = cm.node_mass_kg[i];
+    a.diag(i).block<3, 3>(0, 0).diagonal().array() += m_scale * mass;
+    a.diag(i).block<3, 3>(3, 3) += m_scale * inertia;
+    b.segment<3>(6 * i) = mass * model.gravity_m_per_s2 - d.force.segment<3>(6 * i) + mass * coil.v_m_per_s[i] / h;
+    b.segment<3>(6 * i + 3) = -d.force.segment<3>(6 * i + 3) + inertia * coil.w_rad_per_s[i] / h;
+  }
+
+  d.system_unconstrained = a;  // same sizes: no allocation
+
+  // Held nodes: prescribed increments, moved to the right-hand side.
+  int free_nodes = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!coil.held[i]) {
+      ++free_nodes;
+      continue;
+    }
+    Vec6 dq;
+    dq.head<3>() = d.target_x_m[i] - coil.pose.x_m[i];
+    dq.tail<3>() = LogQuat(d.target_q[i] * coil.pose.q[i].conjugate());
+    if (i > 0 && !coil.held[i - 1]) b.segment<6>(6 * (i - 1)).noalias() -= a.upper(i - 1) * dq;
+    if (i + 1 < n && !coil.held[i + 1]) b.segment<6>(6 * (i + 1)).noalias() -= a.upper(i).transpose() * dq;
+    a.diag(i).setIdentity();
+    if (i > 0) a.upper(i - 1).setZero();
+    if (i + 1 < n) a.upper(i).setZero();
+    b.segment<6>(6 * i) = dq;
+  }
+  d.stats.free_nodes = free_nodes;
+
+  if (!a.Factorize()) return StepStatus::kFactorizationFailed;
+  a.Solve(&b);
+  if (!b.allFinite()) return StepStatus::kNonFinite;
+
+  // Incremental potential Phi(dq) (up to a constant), with
+  // 1/(2h^2) dq^T M dq + 1/(2h) dq^T D dq = 1/2 dq^T (A0 - K) dq, A0 = m_scale M + k_scale K.
+  auto phi = [&](const Eigen::VectorXd& dq) {
+    d.system_unconstrained.Multiply(dq, &d.product);  // A0 dq
+    double quadratic = 0.0;
+    double linear = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const Mat3 r = coil.pose.q[i].toRotationMatrix();
+      const Mat3 inertia = r * cm.node_inertia_kg_m2[i].asDiagonal() * r.transpose();
+      const double mass = cm.node_mass_kg[i];
+      const Vec3 dx = dq.segment<3>(6 * i);
+      const Vec3 dth = dq.segment<3>(6 * i + 3);
+      const Vec3 m_dx = mass * dx;
+      const Vec3 j_dth = inertia * dth;
+      // K dq = (A0 dq - m_scale M dq) / k_scale
+      const double dq_k_dq = (dx.dot(d.product.segment<3>(6 * i) - m_scale * m_dx) +
+                              dth.dot(d.product.segment<3>(6 * i + 3) - m_scale * j_dth)) / k_scale;
+      quadratic += 0.5 * (dx.dot(d.product.segment<3>(6 * i)) + dth.dot(d.product.segment<3>(6 * i + 3))) -
+                   0.5 * dq_k_dq;
+      linear += m_dx.dot(coil.v_m_per_s[i]) / h + j_dth.dot(coil.w_rad_per_s[i]) / h +
+                m_dx.dot(model.gravity_m_per_s2);
+    }
+    d.trial_pose = coil.pose;
+    ApplyIncrement(dq, 1.0, &d.trial_pose);
+    return quadratic - linear + ChainEnergy(cm, d.trial_pose);
+  };
+  // Reference: only the held nodes moved.
+  d.trial_dq = b;
+  for (int i = 0; i < n; ++i) {
+    if (!coil.held[i]) d.trial_dq.segment<6>(6 * i).setZero();
+  }
+  const double phi_held = phi(d.trial_dq);
+  double phi_full = phi(b);
+  int halvings = 0;
+  const double allowance = 1e-12 * (std::abs(phi_held) + d.stats.elastic_energy_j);
+  while (phi_full > phi_held + allowance && halvings < 10) {
+    ++halvings;
+    for (int i = 0; i < n; ++i) {
+      if (!coil.held[i]) b.segment<6>(6 * i) *= 0.5;
+    }
+    phi_full = phi(b);
+  }
+  d.stats.line_search_halvings = halvings;
+  if (halvings > 0) ++d.counters.line_searches;
+
+  ApplyIncrement(b, 1.0, &coil.pose);
+  for (int i = 0; i < n; ++i) {
+    coil.v_m_per_s[i] = b.segment<3>(6 * i) / h;
+    coil.w_rad_per_s[i] = b.segment<3>(6 * i + 3) / h;
+  }
+  return StepStatus::kOk;
+}
+
+}  // namespace coilsim::physics

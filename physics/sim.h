@@ -1,0 +1,92 @@
+#pragma once
+// Model / data / input of a coil deployment (see ../shared/STYLE.md):
+//   SimModel  immutable, compiled once from a case: the coil sequence, time step, gravity;
+//   SimData   mutable, sized once: node states, catheter state, workspace, statistics;
+//   StepInput filled by the caller (server) before each step: push/pull, rotation, tip pose.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "physics/block_tridiagonal.h"
+#include "physics/catheter.h"
+#include "physics/chain_assembly.h"
+#include "physics/coil_model.h"
+
+namespace coilsim::physics {
+
+struct SimModel {
+  std::vector<CoilModel> coils;                  // the case's coil sequence, deployed in order
+  double time_step_s = 1e-3;                     // s, h
+  Vec3 gravity_m_per_s2 = Vec3::Zero();          // m/s^2, in W
+  double max_push_speed_m_per_s = 0.05;          // m/s, limit of |push speed|
+  double max_rotation_rate_rad_per_s = 2.0 * M_PI;  // rad/s, limit of |rotation rate|
+};
+
+enum class FeedMode { kSpeed, kTargetLength };
+
+struct StepInput {
+  FeedMode feed = FeedMode::kSpeed;
+  double push_speed_m_per_s = 0.0;        // m/s, > 0 pushes the coil out, < 0 pulls it back
+  double target_length_m = 0.0;           // m, deployed length to reach (FeedMode::kTargetLength)
+  double rotation_rate_rad_per_s = 0.0;   // rad/s, about the catheter axis
+  CatheterPose tip_pose;                  // catheter tip pose at the end of the step
+};
+
+struct CoilData {
+  CoilPose pose;                  // node positions (m) and frames
+  std::vector<Vec3> v_m_per_s;    // m/s, node velocities in W
+  std::vector<Vec3> w_rad_per_s;  // rad/s, node angular velocities in W
+  std::vector<uint8_t> held;      // 1 where the node is held in the catheter
+  bool detached = false;          // released from the pusher
+};
+
+enum class StepStatus { kOk, kFactorizationFailed, kNonFinite };
+
+struct StepStats {
+  double elastic_energy_j = 0.0;  // J, at the start of the step
+  int free_nodes = 0;             // 1
+  int line_search_halvings = 0;   // 1, times the free-motion increment was halved this step
+  StepStatus status = StepStatus::kOk;
+};
+
+struct SimCounters {
+  int64_t factorization_failures = 0;  // steps whose tangent was not positive definite
+  int64_t non_finite_states = 0;       // steps that produced NaN or infinity
+  int64_t recoveries = 0;              // steps undone (last good state restored)
+  int64_t line_searches = 0;           // steps whose increment had to be shortened
+};
+
+struct SimData {
+  double time_s = 0.0;      // s
+  int64_t step = 0;         // 1, steps taken
+  int active_coil = 0;      // index into SimModel::coils
+  CatheterState catheter;   // at the end of the last step
+  std::vector<CoilData> coils;  // one per coil of the sequence
+  StepStats stats;
+  SimCounters counters;
+
+  // Workspace, sized once by MakeSimData.
+  BlockTridiagonal system;
+  BlockTridiagonal system_unconstrained;  // the step's matrix before the held-node rows are set
+  CoilPose trial_pose;      // line-search workspace
+  Eigen::VectorXd trial_dq; // line-search workspace
+  Eigen::VectorXd product;  // line-search workspace
+  Eigen::VectorXd force;    // generalised internal force (6 (N + 1))
+  Eigen::VectorXd rhs;      // right-hand side, then the solution dq
+  CoilData last_good;       // the active coil before the step (for recovery)
+  std::vector<Vec3> target_x_m;  // m, held node targets at the end of the step
+  std::vector<Quat> target_q;
+};
+
+// Validates and sizes `data` for `model`, the coil held in the catheter at `tip`.
+bool MakeSimData(const SimModel& model, const CatheterPose& tip, SimData* data, std::string* error);
+
+// Places coil `index` in the catheter (nothing deployed) and makes it active.
+void LoadCoil(const SimModel& model, int index, SimData* data);
+
+// Total energy of the active coil (elastic + kinetic), J.
+double ActiveCoilEnergy(const SimModel& model, const SimData& data);
+
+}  // namespace coilsim::physics

@@ -1,0 +1,79 @@
+#include "physics/step.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "physics/free_motion.h"
+
+namespace coilsim::physics {
+
+void AdvanceCatheter(const SimModel& model, const StepInput& input, SimData* data) {
+  SimData& d = *data;
+  const CoilModel& cm = model.coils[d.active_coil];
+  CoilData& coil = d.coils[d.active_coil];
+  const double h = model.time_step_s;
+  const double vmax = model.max_push_speed_m_per_s;
+  CatheterState& c = d.catheter;
+
+  if (!coil.detached) {
+    double s = c.deployed_length_m;
+    if (input.feed == FeedMode::kSpeed) {
+      s += std::clamp(input.push_speed_m_per_s, -vmax, vmax) * h;
+    } else {
+      const double speed = input.push_speed_m_per_s != 0.0 ? std::min(std::abs(input.push_speed_m_per_s), vmax) : vmax;
+      s += std::clamp(input.target_length_m - s, -speed * h, speed * h);
+    }
+    c.deployed_length_m = std::clamp(s, 0.0, cm.length_m);
+  }
+  const double rmax = model.max_rotation_rate_rad_per_s;
+  c.roll_rad += std::clamp(input.rotation_rate_rad_per_s, -rmax, rmax) * h;
+  c.pose = input.tip_pose;
+  c.pose.tip_orientation.normalize();
+
+  const Quat frame = HeldFrame(c);
+  // The round-off allowance keeps the proximal node (s = L) held at full deployment.
+  const double release = c.deployed_length_m - 1e-12;
+  for (int i = 0; i < cm.node_count; ++i) {
+    coil.held[i] = !coil.detached && cm.arc_position_m[i] >= release;
+    if (coil.held[i]) {
+      d.target_x_m[i] = HeldPosition(c, cm.arc_position_m[i]);
+      d.target_q[i] = frame;
+    }
+  }
+}
+
+namespace {
+
+bool IsFinite(const CoilData& coil) {
+  for (size_t i = 0; i < coil.pose.x_m.size(); ++i) {
+    if (!coil.pose.x_m[i].allFinite() || !coil.pose.q[i].coeffs().allFinite() || !coil.v_m_per_s[i].allFinite() ||
+        !coil.w_rad_per_s[i].allFinite()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void Step(const SimModel& model, const StepInput& input, SimData* data) {
+  SimData& d = *data;
+  CoilData& coil = d.coils[d.active_coil];
+  d.last_good = coil;  // same sizes every step: no allocation
+  AdvanceCatheter(model, input, data);
+  StepStatus status = FreeMotion(model, data);
+  if (status == StepStatus::kOk && !IsFinite(coil)) status = StepStatus::kNonFinite;
+  if (status != StepStatus::kOk) {
+    if (status == StepStatus::kFactorizationFailed) ++d.counters.factorization_failures;
+    if (status == StepStatus::kNonFinite) ++d.counters.non_finite_states;
+    ++d.counters.recoveries;
+    coil = d.last_good;
+    for (auto& v : coil.v_m_per_s) v.setZero();
+    for (auto& w : coil.w_rad_per_s) w.setZero();
+  }
+  d.stats.status = status;
+  d.time_s += model.time_step_s;
+  ++d.step;
+}
+
+}  // namespace coilsim::physics

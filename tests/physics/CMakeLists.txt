@@ -1,0 +1,12 @@
+function(coilsim_physics_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE coilsim_physics GTest::gtest_main coilsim_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
+endfunction()
+
+coilsim_physics_test(rotation_test)
+coilsim_physics_test(block_tridiagonal_test)
+coilsim_physics_test(beam_element_test)
+coilsim_physics_test(cantilever_test)
+coilsim_physics_test(coil_model_test)
+coilsim_physics_test(deployment_test)
