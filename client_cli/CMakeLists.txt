@@ -1,1 +1,18 @@
-# placeholder, replaced by the client CLI
+# The `coilsim` command-line client: DDS only, never the physics.
+add_library(coilsim_client STATIC
+  args.cc
+  cli.cc
+  command_builder.cc
+  common_options.cc
+  json_convert.cc
+  monitor.cc
+  names.cc
+  send.cc
+  text_format.cc)
+target_include_directories(coilsim_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coilsim_client
+  PUBLIC coilsim_idl nlohmann_json::nlohmann_json
+  PRIVATE coilsim_version coilsim_warnings Threads::Threads)
+
+add_executable(coilsim main.cc)
+target_link_libraries(coilsim PRIVATE coilsim_client coilsim_warnings)

@@ -121,6 +121,9 @@ fdds::DataWriterQos MakeWriterQos(TopicKind topic) {
   if (topic == TopicKind::kCommand) {
     qos.liveliness().announcement_period = ToDuration(kCommandLivelinessLeaseS / 2.0);
   }
+  // Reliable writers announce heartbeats every 100 ms (the 3 s default made a
+  // lost first command wait up to 3 s for its repair).
+  qos.reliable_writer_qos().times.heartbeatPeriod = ToDuration(0.1);
   // Large samples (wall meshes) are written asynchronously so a write never
   // blocks the simulation loop on the network.
   qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;

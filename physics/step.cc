@@ -72,8 +72,8 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     for (auto& w : coil.w_rad_per_s) w.setZero();
   }
   d.stats.status = status;
-  d.time_s += model.time_step_s;
   ++d.step;
+  d.time_s = static_cast<double>(d.step) * model.time_step_s;  // no drift from summing h
 }
 
 }  // namespace coilsim::physics

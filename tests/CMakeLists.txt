@@ -7,3 +7,4 @@ set(COILSIM_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared CACHE PATH "The shared/ fol
 add_subdirectory(physics)
 add_subdirectory(server)
 add_subdirectory(dds)
+add_subdirectory(bench)

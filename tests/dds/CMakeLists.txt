@@ -1,1 +1,28 @@
-# placeholder
+# Loopback DDS integration tests and tests of the `coilsim` client.
+# Each test executable gets a DDS domain of its own (COILSIM_TEST_DOMAIN) and
+# each test a session (partition) of its own, so parallel runs do not mix.
+
+add_library(coilsim_dds_test_support STATIC test_samples.cc child_process.cc)
+target_include_directories(coilsim_dds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coilsim_dds_test_support PUBLIC coilsim_idl PRIVATE coilsim_warnings)
+
+# The second process of the loopback test.
+add_executable(coilsim-dds-peer dds_peer_main.cc)
+target_link_libraries(coilsim-dds-peer PRIVATE coilsim_dds_test_support coilsim_idl coilsim_warnings)
+
+add_executable(dds_loopback_test dds_loopback_test.cc)
+target_link_libraries(dds_loopback_test PRIVATE coilsim_dds_test_support GTest::gtest_main coilsim_warnings)
+target_compile_definitions(dds_loopback_test PRIVATE COILSIM_DDS_PEER_PATH="$<TARGET_FILE:coilsim-dds-peer>")
+add_dependencies(dds_loopback_test coilsim-dds-peer)
+gtest_discover_tests(dds_loopback_test
+  TEST_PREFIX "dds."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=171" TIMEOUT 20 LABELS dds)
+
+add_executable(coilsim_cli_test coilsim_cli_test.cc)
+target_link_libraries(coilsim_cli_test PRIVATE coilsim_client coilsim_dds_test_support coilsim_version
+                      GTest::gtest_main coilsim_warnings)
+target_compile_definitions(coilsim_cli_test PRIVATE COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>")
+add_dependencies(coilsim_cli_test coilsim)
+gtest_discover_tests(coilsim_cli_test
+  TEST_PREFIX "cli."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=172" TIMEOUT 30 LABELS "dds;cli")

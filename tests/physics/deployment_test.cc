@@ -60,8 +60,11 @@ TEST_P(FreeDeployment, RecoversRestShape) {
   EXPECT_LT(rms, 0.01 * d_loop) << "RMS " << rms * 1e6 << " um";
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, FreeDeployment,
-                         ::testing::Values(RestShapeKind::kHelical, RestShapeKind::kThreeD));
+INSTANTIATE_TEST_SUITE_P(Shapes, FreeDeployment, ::testing::Values(RestShapeKind::kHelical, RestShapeKind::kThreeD),
+                         [](const ::testing::TestParamInfo<RestShapeKind>& info) {
+                           return info.param == RestShapeKind::kHelical ? std::string("Helical")
+                                                                         : std::string("ThreeD");
+                         });
 
 // A fully deployed coil released straight, held only at its proximal end and
 // left alone: 1e4 steps of 1 ms, no non-finite value, total energy never grows.

@@ -3,7 +3,8 @@
 // from the QoS in dds_profile.h. One small class per role, as in the Fast DDS
 // examples: a Node owns the participant; Writer<T> and Reader<T> own one
 // endpoint each. Reader callbacks run on a DDS thread and must only hand the
-// sample over (e.g. push it into a queue).
+// sample over (e.g. push it into a queue). Writers and readers must be
+// destroyed before the Node they were made from (declare the Node first).
 #include <atomic>
 #include <chrono>
 #include <functional>

@@ -1,0 +1,12 @@
+# The server: batch runs now, the real-time DDS loop with the server issue.
+# The only place where the simulation meets the transport.
+add_library(coilsim_server STATIC
+  case_file.cc
+  gesture.cc
+  batch.cc)
+target_include_directories(coilsim_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(coilsim_server PUBLIC coilsim_physics nlohmann_json::nlohmann_json PRIVATE coilsim_warnings)
+target_compile_definitions(coilsim_server PUBLIC COILSIM_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
+
+add_executable(coilsim-server main.cc)
+target_link_libraries(coilsim-server PRIVATE coilsim_server coilsim_idl coilsim_version coilsim_warnings)

@@ -1,0 +1,115 @@
+#include "server/batch.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "physics/shape_compare.h"
+#include "physics/step.h"
+
+namespace coilsim::server {
+namespace {
+
+using nlohmann::json;
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+}  // namespace
+
+json RunBatch(const Case& c, const BatchOptions& options) {
+  json result;
+  result["case"] = c.name;
+  if (c.wall.kind != WallKind::kNone) {
+    result["status"] = "unsupported: this version has no contact model yet, so only wall kind \"none\" can run";
+    return result;
+  }
+  physics::SimData data;
+  std::string error;
+  if (!physics::MakeSimData(c.model, c.tip, &data, &error)) {
+    result["status"] = "invalid case: " + error;
+    return result;
+  }
+  Controls controls;
+  controls.input.tip_pose = c.tip;
+  if (!options.has_gesture) controls.input.push_speed_m_per_s = c.run.push_speed_m_per_s;
+
+  const double h = c.model.time_step_s;
+  const double last_command_s = options.gesture.empty() ? 0.0 : options.gesture.back().time_s;
+  size_t next = 0;
+  double settle_from_s = -1.0;  // when the run starts settling
+  std::vector<double> step_ms;
+  step_ms.reserve(static_cast<size_t>(std::min(c.run.max_sim_time_s / h + 1.0, 1e7)));
+  std::vector<std::string> rejected;
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  while (data.time_s < c.run.max_sim_time_s - 0.5 * h) {
+    while (next < options.gesture.size() && options.gesture[next].time_s <= data.time_s + 0.5 * h) {
+      std::string why;
+      if (!ApplyControl(c.model, c.tip, options.gesture[next].command, &controls, &data, &why)) {
+        rejected.push_back("t=" + std::to_string(options.gesture[next].time_s) + " s: " + why);
+      }
+      ++next;
+    }
+    const physics::CoilModel& coil = c.model.coils[data.active_coil];
+    if (settle_from_s < 0.0) {
+      const bool deployed = data.catheter.deployed_length_m >= coil.length_m - 1e-12;
+      const bool gesture_done = next >= options.gesture.size() && data.time_s + 0.5 * h >= last_command_s;
+      if (options.has_gesture ? gesture_done : deployed) settle_from_s = data.time_s;
+    }
+    if (settle_from_s >= 0.0 && data.time_s >= settle_from_s + c.run.settle_time_s - 0.5 * h) break;
+    if (controls.paused) {
+      ++data.step;  // simulated time goes on, the coil does not move
+      data.time_s = static_cast<double>(data.step) * h;
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    physics::Step(c.model, controls.input, &data);
+    const auto t1 = std::chrono::steady_clock::now();
+    step_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  const physics::CoilModel& coil = c.model.coils[data.active_coil];
+  const physics::CoilData& state = data.coils[data.active_coil];
+  json nodes = json::array();
+  for (const auto& x : state.pose.x_m) nodes.push_back({x.x(), x.y(), x.z()});
+  result["steps"] = data.step;
+  result["sim_time_s"] = data.time_s;
+  result["wall_time_s"] = wall_s;
+  result["real_time_factor"] = wall_s > 0.0 ? data.time_s / wall_s : 0.0;
+  result["active_coil"] = data.active_coil;
+  result["coil_length_m"] = coil.length_m;
+  result["deployed_length_m"] = data.catheter.deployed_length_m;
+  result["nodes_m"] = nodes;
+  result["step_time_ms"] = {{"median", Percentile(step_ms, 0.5)},
+                            {"p90", Percentile(step_ms, 0.9)},
+                            {"p99", Percentile(step_ms, 0.99)},
+                            {"max", step_ms.empty() ? 0.0 : *std::max_element(step_ms.begin(), step_ms.end())}};
+  result["rest_shape_rms_m"] = physics::RigidAlignedRms(coil.rest_positions_m, state.pose.x_m);
+  // Filled by the Contacts and Metrics issues; null means "not computed".
+  result["contacts_max"] = 0;
+  result["max_wall_penetration_m"] = nullptr;
+  result["max_self_penetration_m"] = nullptr;
+  result["cesr"] = nullptr;
+  result["packing_density"] = nullptr;
+  result["counters"] = {{"recoveries", data.counters.recoveries},
+                        {"factorization_failures", data.counters.factorization_failures},
+                        {"non_finite_states", data.counters.non_finite_states},
+                        {"line_searches", data.counters.line_searches}};
+  result["rejected_commands"] = rejected;
+  if (data.counters.recoveries > 0) {
+    result["status"] = "recovered: " + std::to_string(data.counters.recoveries) +
+                       " steps failed and were undone (see counters)";
+  } else if (data.time_s >= c.run.max_sim_time_s - 0.5 * h && settle_from_s < 0.0) {
+    result["status"] = "stopped at max_sim_time_s before the run finished";
+  } else {
+    result["status"] = "ok";
+  }
+  return result;
+}
+
+}  // namespace coilsim::server

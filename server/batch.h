@@ -1,0 +1,23 @@
+#pragma once
+// Batch runs: a case (and optional gesture) simulated as fast as possible,
+// without DDS, and summarised as a result JSON (docs/case-format.md).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "server/case_file.h"
+#include "server/gesture.h"
+
+namespace coilsim::server {
+
+struct BatchOptions {
+  bool has_gesture = false;
+  std::vector<TimedCommand> gesture;
+};
+
+// Runs the case; returns the result document (its "status" says whether the
+// run went well). Never throws on simulation trouble.
+nlohmann::json RunBatch(const Case& c, const BatchOptions& options);
+
+}  // namespace coilsim::server

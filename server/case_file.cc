@@ -1,0 +1,232 @@
+#include "server/case_file.h"
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+namespace coilsim::server {
+namespace {
+
+using nlohmann::json;
+using physics::Vec3;
+
+// A small reader that remembers the first problem, so parsing code stays flat.
+class Reader {
+ public:
+  explicit Reader(std::string* error) : error_(error) {}
+  bool ok() const { return error_->empty(); }
+  void Fail(const std::string& what) {
+    if (error_->empty()) *error_ = what;
+  }
+
+  double Number(const json& j, const char* key, const std::string& where, std::optional<double> fallback) {
+    if (!j.contains(key)) {
+      if (!fallback) Fail(where + "." + key + " is required");
+      return fallback.value_or(0.0);
+    }
+    if (!j[key].is_number()) {
+      Fail(where + "." + key + " must be a number");
+      return 0.0;
+    }
+    const double v = j[key].get<double>();
+    if (!std::isfinite(v)) Fail(where + "." + key + " must be finite");
+    return v;
+  }
+
+  Vec3 Vector(const json& j, const char* key, const std::string& where, std::optional<Vec3> fallback) {
+    if (!j.contains(key)) {
+      if (!fallback) Fail(where + "." + key + " is required");
+      return fallback.value_or(Vec3::Zero());
+    }
+    const json& a = j[key];
+    if (!a.is_array() || a.size() != 3 || !a[0].is_number() || !a[1].is_number() || !a[2].is_number()) {
+      Fail(where + "." + key + " must be an array of 3 numbers");
+      return Vec3::Zero();
+    }
+    const Vec3 v(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+    if (!v.allFinite()) Fail(where + "." + key + " must be finite");
+    return v;
+  }
+
+  std::string String(const json& j, const char* key, const std::string& where, std::optional<std::string> fallback) {
+    if (!j.contains(key)) {
+      if (!fallback) Fail(where + "." + key + " is required");
+      return fallback.value_or("");
+    }
+    if (!j[key].is_string()) {
+      Fail(where + "." + key + " must be a string");
+      return "";
+    }
+    return j[key].get<std::string>();
+  }
+
+ private:
+  std::string* error_;
+};
+
+Vec3 UnitOrFail(Reader* r, const Vec3& v, const std::string& what) {
+  if (v.norm() < 1e-12) {
+    r->Fail(what + " must not be the zero vector");
+    return Vec3::UnitZ();
+  }
+  return v.normalized();
+}
+
+bool ParseCoil(Reader* r, const json& j, const std::string& where, physics::CoilModel* out, std::string* error) {
+  physics::CoilSpec spec;
+  const std::string shape = r->String(j, "shape", where, std::nullopt);
+  if (shape == "helical") {
+    spec.shape.kind = physics::RestShapeKind::kHelical;
+  } else if (shape == "3d") {
+    spec.shape.kind = physics::RestShapeKind::kThreeD;
+  } else if (shape == "straight") {
+    spec.shape.kind = physics::RestShapeKind::kStraight;
+  } else if (r->ok()) {
+    r->Fail(where + ".shape must be \"helical\", \"3d\" or \"straight\", got \"" + shape + "\"");
+  }
+  spec.shape.length_m = 1e-3 * r->Number(j, "length_mm", where, std::nullopt);
+  spec.shape.loop_diameter_m = 1e-3 * r->Number(j, "loop_diameter_mm", where, 6.0);
+  spec.primary_diameter_m = 1e-3 * r->Number(j, "primary_diameter_mm", where, 0.254);
+  spec.shape.pitch_m = 1e-3 * r->Number(j, "pitch_mm", where, spec.primary_diameter_m * 1e3);
+  spec.shape.loop_turn_rad = r->Number(j, "loop_turn_deg", where, 2.4 * 180.0 / M_PI) * M_PI / 180.0;
+  const double elements = r->Number(j, "elements", where, 200.0);
+  if (elements != std::floor(elements) || elements < 2 || elements > 100000) {
+    r->Fail(where + ".elements must be a whole number from 2 to 100000");
+  }
+  spec.shape.element_count = static_cast<int>(elements);
+  spec.young_modulus_pa = r->Number(j, "young_modulus_pa", where, spec.young_modulus_pa);
+  spec.poisson_ratio = r->Number(j, "poisson_ratio", where, spec.poisson_ratio);
+  spec.density_kg_per_m3 = r->Number(j, "density_kg_per_m3", where, spec.density_kg_per_m3);
+  spec.rayleigh_mass_per_s = r->Number(j, "rayleigh_mass_per_s", where, spec.rayleigh_mass_per_s);
+  spec.rayleigh_stiffness_s = r->Number(j, "rayleigh_stiffness_s", where, spec.rayleigh_stiffness_s);
+  if (!r->ok()) return false;
+  std::string why;
+  if (!physics::BuildCoilModel(spec, out, &why)) {
+    r->Fail(where + ": " + why);
+    return false;
+  }
+  (void)error;
+  return true;
+}
+
+}  // namespace
+
+physics::CatheterPose TipPose(const Vec3& position_m, const Vec3& direction) {
+  physics::CatheterPose pose;
+  pose.tip_position_m = position_m;
+  pose.tip_orientation = physics::Quat::FromTwoVectors(Vec3::UnitZ(), direction.normalized());
+  return pose;
+}
+
+bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::string* error) {
+  error->clear();
+  Reader r(error);
+  if (!j.is_object()) {
+    *error = "a case must be a JSON object";
+    return false;
+  }
+  Case c;
+  c.name = r.String(j, "name", "case", std::nullopt);
+  c.description = r.String(j, "description", "case", "");
+  c.model.time_step_s = r.Number(j, "time_step_s", "case", 1e-3);
+  if (r.ok() && !(c.model.time_step_s > 0.0 && c.model.time_step_s <= 0.1)) {
+    r.Fail("case.time_step_s must lie in (0, 0.1] s");
+  }
+  c.model.gravity_m_per_s2 = r.Vector(j, "gravity_m_per_s2", "case", Vec3::Zero());
+
+  const json wall = j.value("wall", json{{"kind", "none"}});
+  const std::string kind = r.String(wall, "kind", "case.wall", std::nullopt);
+  if (kind == "none") {
+    c.wall.kind = WallKind::kNone;
+  } else if (kind == "sphere") {
+    c.wall.kind = WallKind::kSphere;
+    c.wall.inner_diameter_m = 1e-3 * r.Number(wall, "inner_diameter_mm", "case.wall", std::nullopt);
+    c.wall.center_m = 1e-3 * r.Vector(wall, "center_mm", "case.wall", Vec3::Zero());
+  } else if (kind == "mesh") {
+    c.wall.kind = WallKind::kMesh;
+    const std::string file = r.String(wall, "file", "case.wall", std::nullopt);
+    c.wall.mesh_path = !file.empty() && file[0] == '/' ? file : base_dir + "/" + file;
+    const std::string units = r.String(wall, "units", "case.wall", std::nullopt);
+    if (units == "mm") {
+      c.wall.mesh_unit_m = 1e-3;
+    } else if (units == "m") {
+      c.wall.mesh_unit_m = 1.0;
+    } else if (r.ok()) {
+      r.Fail("case.wall.units must be \"mm\" or \"m\"");
+    }
+  } else if (r.ok()) {
+    r.Fail("case.wall.kind must be \"none\", \"sphere\" or \"mesh\", got \"" + kind + "\"");
+  }
+
+  const json neck = j.value("neck", json::object());
+  c.neck.point_m = 1e-3 * r.Vector(neck, "point_mm", "case.neck", Vec3::Zero());
+  c.neck.normal = UnitOrFail(&r, r.Vector(neck, "normal", "case.neck", Vec3::UnitZ()), "case.neck.normal");
+
+  const json catheter = j.value("catheter", json::object());
+  const Vec3 tip = 1e-3 * r.Vector(catheter, "tip_mm", "case.catheter", Vec3::Zero());
+  const Vec3 dir = UnitOrFail(&r, r.Vector(catheter, "direction", "case.catheter", Vec3::UnitZ()),
+                              "case.catheter.direction");
+  c.tip = TipPose(tip, dir);
+
+  if (!j.contains("coils") || !j["coils"].is_array() || j["coils"].empty()) {
+    r.Fail("case.coils must be a non-empty array");
+  } else {
+    for (size_t i = 0; i < j["coils"].size() && r.ok(); ++i) {
+      physics::CoilModel coil;
+      if (ParseCoil(&r, j["coils"][i], "case.coils[" + std::to_string(i) + "]", &coil, error)) {
+        c.model.coils.push_back(std::move(coil));
+      }
+    }
+  }
+
+  const json run = j.value("run", json::object());
+  c.run.push_speed_m_per_s = 1e-3 * r.Number(run, "push_speed_mm_per_s", "case.run", 10.0);
+  c.run.settle_time_s = r.Number(run, "settle_time_s", "case.run", 1.0);
+  c.run.max_sim_time_s = r.Number(run, "max_sim_time_s", "case.run", 120.0);
+  c.model.max_push_speed_m_per_s = 1e-3 * r.Number(run, "max_push_speed_mm_per_s", "case.run", 50.0);
+  if (r.ok() && !(c.run.push_speed_m_per_s > 0.0 && c.run.push_speed_m_per_s <= c.model.max_push_speed_m_per_s)) {
+    r.Fail("case.run.push_speed_mm_per_s must lie in (0, max_push_speed_mm_per_s]");
+  }
+  if (r.ok() && !(c.run.settle_time_s >= 0.0 && c.run.max_sim_time_s > 0.0)) {
+    r.Fail("case.run.settle_time_s must be >= 0 and max_sim_time_s > 0");
+  }
+  if (!r.ok()) return false;
+  *out = std::move(c);
+  return true;
+}
+
+bool LoadCase(const std::string& path, Case* out, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = "cannot open case file " + path;
+    return false;
+  }
+  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    *error = "case file " + path + " is not valid JSON";
+    return false;
+  }
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
+  if (!ParseCase(j, dir, out, error)) {
+    *error = path + ": " + *error;
+    return false;
+  }
+  return true;
+}
+
+const char* DefaultCaseJson() {
+  return R"json({
+  "name": "default-free-helical",
+  "description": "Built-in default: a 100 mm helical 10-coil (loop 6 mm, 200 beams) pushed into free space at 10 mm/s",
+  "time_step_s": 0.001,
+  "wall": {"kind": "none"},
+  "catheter": {"tip_mm": [0, 0, 0], "direction": [0, 0, 1]},
+  "coils": [{"shape": "helical", "length_mm": 100, "loop_diameter_mm": 6, "primary_diameter_mm": 0.254,
+             "pitch_mm": 0.254, "elements": 200}],
+  "run": {"push_speed_mm_per_s": 10, "settle_time_s": 1.0, "max_sim_time_s": 60}
+})json";
+}
+
+}  // namespace coilsim::server

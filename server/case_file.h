@@ -1,0 +1,56 @@
+#pragma once
+// Case files (JSON, docs/case-format.md): the wall, neck, catheter tip, coil
+// sequence, time step and run settings of one simulation. Millimetres and
+// degrees exist only here, in keys named with their unit; everything past
+// LoadCase is SI.
+#include <optional>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "physics/sim.h"
+
+namespace coilsim::server {
+
+enum class WallKind { kNone, kSphere, kMesh };
+
+struct WallSpec {
+  WallKind kind = WallKind::kNone;
+  double inner_diameter_m = 0.0;               // m, sphere
+  physics::Vec3 center_m = physics::Vec3::Zero();  // m, sphere centre in W
+  std::string mesh_path;                       // mesh file (kind mesh)
+  double mesh_unit_m = 1e-3;                   // m per file unit
+};
+
+struct NeckPlane {
+  physics::Vec3 point_m = physics::Vec3::Zero();   // m, in W
+  physics::Vec3 normal = physics::Vec3::UnitZ();   // 1, into the sac
+};
+
+struct RunSettings {
+  double push_speed_m_per_s = 0.01;  // m/s, default push when there is no gesture
+  double settle_time_s = 1.0;        // s, simulated after the last command / full deployment
+  double max_sim_time_s = 120.0;     // s, hard stop
+};
+
+struct Case {
+  std::string name;
+  std::string description;
+  WallSpec wall;
+  NeckPlane neck;
+  physics::CatheterPose tip;
+  physics::SimModel model;
+  RunSettings run;
+};
+
+// Parses a case; on failure returns false and says which key is wrong.
+bool ParseCase(const nlohmann::json& json, const std::string& base_dir, Case* out, std::string* error);
+bool LoadCase(const std::string& path, Case* out, std::string* error);
+
+// The built-in default case (free-space helical coil, the demo's case).
+const char* DefaultCaseJson();
+
+// Tip pose whose local z axis is `direction` (a unit vector), at `position_m`.
+physics::CatheterPose TipPose(const physics::Vec3& position_m, const physics::Vec3& direction);
+
+}  // namespace coilsim::server

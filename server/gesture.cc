@@ -1,0 +1,185 @@
+#include "server/gesture.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "server/case_file.h"
+
+namespace coilsim::server {
+
+using nlohmann::json;
+using physics::Vec3;
+
+bool ApplyControl(const physics::SimModel& model, const physics::CatheterPose& initial_tip,
+                  const ControlCommand& command, Controls* controls, physics::SimData* data, std::string* why) {
+  physics::StepInput& in = controls->input;
+  switch (command.kind) {
+    case ControlKind::kPushSpeed:
+      in.feed = physics::FeedMode::kSpeed;
+      in.push_speed_m_per_s = command.value_si;
+      return true;
+    case ControlKind::kTargetLength:
+      in.feed = physics::FeedMode::kTargetLength;
+      in.target_length_m = command.value_si;
+      return true;
+    case ControlKind::kRotationRate:
+      in.rotation_rate_rad_per_s = command.value_si;
+      return true;
+    case ControlKind::kTipPose:
+      in.tip_pose = command.tip;
+      return true;
+    case ControlKind::kPause:
+      controls->paused = true;
+      return true;
+    case ControlKind::kResume:
+      controls->paused = false;
+      return true;
+    case ControlKind::kReset: {
+      std::string error;
+      if (!physics::MakeSimData(model, initial_tip, data, &error)) {
+        *why = error;
+        return false;
+      }
+      *controls = Controls{};
+      controls->input.tip_pose = initial_tip;
+      return true;
+    }
+    case ControlKind::kDetach:
+      if (data->coils[data->active_coil].detached) {
+        *why = "the active coil is already detached";
+        return false;
+      }
+      data->coils[data->active_coil].detached = true;
+      in.push_speed_m_per_s = 0.0;
+      in.feed = physics::FeedMode::kSpeed;
+      return true;
+    case ControlKind::kNextCoil:
+      if (data->active_coil + 1 >= static_cast<int>(model.coils.size())) {
+        *why = "no coil left in the case's sequence";
+        return false;
+      }
+      if (!data->coils[data->active_coil].detached) {
+        *why = "detach the active coil before loading the next one";
+        return false;
+      }
+      physics::LoadCoil(model, data->active_coil + 1, data);
+      in.push_speed_m_per_s = 0.0;
+      in.feed = physics::FeedMode::kSpeed;
+      return true;
+  }
+  *why = "unknown command";
+  return false;
+}
+
+namespace {
+
+bool Number(const json& j, const char* key, double* out) {
+  if (!j.contains(key) || !j[key].is_number()) return false;
+  *out = j[key].get<double>();
+  return std::isfinite(*out);
+}
+
+bool Vector(const json& j, const char* key, Vec3* out) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[key][i].is_number()) return false;
+    (*out)[i] = j[key][i].get<double>();
+  }
+  return out->allFinite();
+}
+
+}  // namespace
+
+bool ParseGesture(const json& j, std::vector<TimedCommand>* out, std::string* error) {
+  out->clear();
+  if (!j.is_object() || !j.contains("commands") || !j["commands"].is_array()) {
+    *error = "a gesture must be an object with a \"commands\" array";
+    return false;
+  }
+  for (size_t i = 0; i < j["commands"].size(); ++i) {
+    const json& c = j["commands"][i];
+    const std::string where = "commands[" + std::to_string(i) + "]";
+    TimedCommand tc;
+    if (!c.is_object() || !Number(c, "t_s", &tc.time_s) || tc.time_s < 0.0) {
+      *error = where + ".t_s must be a number >= 0";
+      return false;
+    }
+    const std::string kind = c.value("kind", "");
+    double v = 0.0;
+    ControlCommand& cmd = tc.command;
+    if (kind == "push" || kind == "pull") {
+      if (!Number(c, "speed_mm_per_s", &v) || v < 0.0) {
+        *error = where + ".speed_mm_per_s must be a number >= 0";
+        return false;
+      }
+      cmd.kind = ControlKind::kPushSpeed;
+      cmd.value_si = (kind == "push" ? 1e-3 : -1e-3) * v;
+    } else if (kind == "stop") {
+      cmd.kind = ControlKind::kPushSpeed;
+      cmd.value_si = 0.0;
+    } else if (kind == "target") {
+      if (!Number(c, "length_mm", &v) || v < 0.0) {
+        *error = where + ".length_mm must be a number >= 0";
+        return false;
+      }
+      cmd.kind = ControlKind::kTargetLength;
+      cmd.value_si = 1e-3 * v;
+    } else if (kind == "rotate") {
+      if (!Number(c, "rate_deg_per_s", &v)) {
+        *error = where + ".rate_deg_per_s must be a number";
+        return false;
+      }
+      cmd.kind = ControlKind::kRotationRate;
+      cmd.value_si = v * M_PI / 180.0;
+    } else if (kind == "tip") {
+      Vec3 p, d;
+      if (!Vector(c, "position_mm", &p) || !Vector(c, "direction", &d) || d.norm() < 1e-12) {
+        *error = where + " needs position_mm [x,y,z] and a non-zero direction [x,y,z]";
+        return false;
+      }
+      cmd.kind = ControlKind::kTipPose;
+      cmd.tip = TipPose(1e-3 * p, d);
+    } else if (kind == "pause") {
+      cmd.kind = ControlKind::kPause;
+    } else if (kind == "resume") {
+      cmd.kind = ControlKind::kResume;
+    } else if (kind == "reset") {
+      cmd.kind = ControlKind::kReset;
+    } else if (kind == "next-coil") {
+      cmd.kind = ControlKind::kNextCoil;
+    } else if (kind == "detach") {
+      cmd.kind = ControlKind::kDetach;
+    } else {
+      *error = where + ".kind \"" + kind +
+               "\" is unknown (push, pull, stop, target, rotate, tip, pause, resume, reset, next-coil, detach)";
+      return false;
+    }
+    out->push_back(tc);
+  }
+  std::stable_sort(out->begin(), out->end(),
+                   [](const TimedCommand& a, const TimedCommand& b) { return a.time_s < b.time_s; });
+  return true;
+}
+
+bool LoadGesture(const std::string& path, std::vector<TimedCommand>* out, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = "cannot open gesture file " + path;
+    return false;
+  }
+  json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) {
+    *error = "gesture file " + path + " is not valid JSON";
+    return false;
+  }
+  if (!ParseGesture(j, out, error)) {
+    *error = path + ": " + *error;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace coilsim::server

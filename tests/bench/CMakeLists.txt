@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(coilsim_bench physics_bench.cc)
+target_link_libraries(coilsim_bench PRIVATE coilsim_physics benchmark::benchmark coilsim_warnings)

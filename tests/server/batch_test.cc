@@ -1,0 +1,135 @@
+#include "server/batch.h"
+
+#include <dirent.h>
+
+#include <gtest/gtest.h>
+
+namespace coilsim::server {
+namespace {
+
+using nlohmann::json;
+
+json FreeCase() {
+  return json::parse(R"({
+    "name": "t", "time_step_s": 0.001,
+    "coils": [{"shape": "helical", "length_mm": 40, "loop_diameter_mm": 6, "elements": 80}],
+    "run": {"push_speed_mm_per_s": 10, "settle_time_s": 0.2, "max_sim_time_s": 30}
+  })");
+}
+
+TEST(CaseFile, ShippedCasesLoad) {
+  DIR* dir = opendir(COILSIM_CASES_DIR);
+  ASSERT_NE(dir, nullptr);
+  int count = 0;
+  while (dirent* e = readdir(dir)) {
+    const std::string name = e->d_name;
+    if (name.size() < 5 || name.substr(name.size() - 5) != ".json") continue;
+    Case c;
+    std::string error;
+    EXPECT_TRUE(LoadCase(std::string(COILSIM_CASES_DIR) + "/" + name, &c, &error)) << error;
+    ++count;
+  }
+  closedir(dir);
+  EXPECT_GE(count, 2);
+}
+
+TEST(CaseFile, UnitsAreConvertedAtTheEdge) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
+  EXPECT_DOUBLE_EQ(c.model.coils[0].spec.shape.length_m, 0.04);
+  EXPECT_DOUBLE_EQ(c.model.coils[0].spec.shape.loop_diameter_m, 0.006);
+  EXPECT_DOUBLE_EQ(c.run.push_speed_m_per_s, 0.01);
+}
+
+TEST(CaseFile, BadCasesSayWhatIsWrong) {
+  struct Bad {
+    const char* patch;
+    const char* mentions;
+  };
+  const Bad bad[] = {
+      {R"([{"op": "remove", "path": "/coils"}])", "coils"},
+      {R"([{"op": "replace", "path": "/coils/0/shape", "value": "spiral"}])", "shape"},
+      {R"([{"op": "replace", "path": "/coils/0/length_mm", "value": -4}])", "length"},
+      {R"([{"op": "replace", "path": "/coils/0/elements", "value": 10.5}])", "elements"},
+      {R"([{"op": "replace", "path": "/time_step_s", "value": 0}])", "time_step_s"},
+      {R"([{"op": "add", "path": "/wall", "value": {"kind": "mesh", "file": "w.stl", "units": "inch"}}])", "units"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"direction": [0, 0, 0]}}])", "direction"},
+      {R"([{"op": "replace", "path": "/run/push_speed_mm_per_s", "value": 500}])", "push_speed"},
+  };
+  for (const Bad& b : bad) {
+    const json j = FreeCase().patch(json::parse(b.patch));
+    Case c;
+    std::string error;
+    EXPECT_FALSE(ParseCase(j, ".", &c, &error)) << b.patch;
+    EXPECT_NE(error.find(b.mentions), std::string::npos) << error;
+  }
+}
+
+TEST(Gesture, ParsesSortsAndRejectsUnknownKinds) {
+  std::vector<TimedCommand> g;
+  std::string error;
+  ASSERT_TRUE(ParseGesture(json::parse(R"({"commands": [
+      {"t_s": 2, "kind": "pull", "speed_mm_per_s": 5},
+      {"t_s": 0, "kind": "push", "speed_mm_per_s": 10},
+      {"t_s": 3, "kind": "rotate", "rate_deg_per_s": 180}]})"),
+                           &g, &error))
+      << error;
+  ASSERT_EQ(g.size(), 3u);
+  EXPECT_EQ(g[0].time_s, 0.0);
+  EXPECT_DOUBLE_EQ(g[1].command.value_si, -0.005);
+  EXPECT_DOUBLE_EQ(g[2].command.value_si, M_PI);
+  EXPECT_FALSE(ParseGesture(json::parse(R"({"commands": [{"t_s": 0, "kind": "wiggle"}]})"), &g, &error));
+  EXPECT_NE(error.find("wiggle"), std::string::npos);
+  EXPECT_FALSE(ParseGesture(json::parse(R"({"commands": [{"t_s": -1, "kind": "pause"}]})"), &g, &error));
+}
+
+// Feeding follows the commanded speeds exactly: 10 mm/s for 2 s, a 1 s
+// pause, then 4 mm/s of pull for 1.5 s: 20 - 6 = 14 mm deployed.
+TEST(Batch, DeployedLengthFollowsTheGesture) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
+  BatchOptions options;
+  options.has_gesture = true;
+  ASSERT_TRUE(ParseGesture(json::parse(R"({"commands": [
+      {"t_s": 0, "kind": "push", "speed_mm_per_s": 10},
+      {"t_s": 2, "kind": "pause"},
+      {"t_s": 3, "kind": "resume"},
+      {"t_s": 3, "kind": "pull", "speed_mm_per_s": 4},
+      {"t_s": 4.5, "kind": "stop"}]})"),
+                           &options.gesture, &error));
+  const json r = RunBatch(c, options);
+  EXPECT_EQ(r["status"], "ok");
+  EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.014, 1e-9);
+  EXPECT_NEAR(r["sim_time_s"].get<double>(), 4.5 + 0.2, 1e-9);
+  EXPECT_EQ(r["nodes_m"].size(), 81u);
+}
+
+TEST(Batch, DefaultPushDeploysAndSettlesIntoTheRestShape) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
+  const json r = RunBatch(c, BatchOptions{});
+  EXPECT_EQ(r["status"], "ok");
+  EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.04, 1e-12);
+  EXPECT_LT(r["rest_shape_rms_m"].get<double>(), 0.01 * 0.006);
+  EXPECT_TRUE(r["max_wall_penetration_m"].is_null());
+  for (const char* key : {"steps", "sim_time_s", "nodes_m", "step_time_ms", "contacts_max", "max_self_penetration_m",
+                          "cesr", "packing_density", "status"}) {
+    EXPECT_TRUE(r.contains(key)) << key;
+  }
+}
+
+TEST(Batch, WallsNeedTheContactModel) {
+  json j = FreeCase();
+  j["wall"] = {{"kind", "sphere"}, {"inner_diameter_mm", 6}};
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(j, ".", &c, &error)) << error;
+  const json r = RunBatch(c, BatchOptions{});
+  EXPECT_NE(r["status"].get<std::string>().find("unsupported"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace coilsim::server
