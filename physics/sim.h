@@ -76,6 +76,7 @@ struct SimData {
   Eigen::VectorXd force;    // generalised internal force (6 (N + 1))
   Eigen::VectorXd rhs;      // right-hand side, then the solution dq
   CoilData last_good;       // the active coil before the step (for recovery)
+  CatheterState last_good_catheter;
   std::vector<Vec3> target_x_m;  // m, held node targets at the end of the step
   std::vector<Quat> target_q;
 };

@@ -60,6 +60,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   SimData& d = *data;
   CoilData& coil = d.coils[d.active_coil];
   d.last_good = coil;  // same sizes every step: no allocation
+  d.last_good_catheter = d.catheter;
   AdvanceCatheter(model, input, data);
   StepStatus status = FreeMotion(model, data);
   if (status == StepStatus::kOk && !IsFinite(coil)) status = StepStatus::kNonFinite;
@@ -68,6 +69,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     if (status == StepStatus::kNonFinite) ++d.counters.non_finite_states;
     ++d.counters.recoveries;
     coil = d.last_good;
+    d.catheter = d.last_good_catheter;
     for (auto& v : coil.v_m_per_s) v.setZero();
     for (auto& w : coil.w_rad_per_s) w.setZero();
   }

@@ -41,6 +41,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   const double last_command_s = options.gesture.empty() ? 0.0 : options.gesture.back().time_s;
   size_t next = 0;
   double settle_from_s = -1.0;  // when the run starts settling
+  bool finished = false;        // settled to the end before max_sim_time_s
   std::vector<double> step_ms;
   step_ms.reserve(static_cast<size_t>(std::min(c.run.max_sim_time_s / h + 1.0, 1e7)));
   std::vector<std::string> rejected;
@@ -60,7 +61,10 @@ json RunBatch(const Case& c, const BatchOptions& options) {
       const bool gesture_done = next >= options.gesture.size() && data.time_s + 0.5 * h >= last_command_s;
       if (options.has_gesture ? gesture_done : deployed) settle_from_s = data.time_s;
     }
-    if (settle_from_s >= 0.0 && data.time_s >= settle_from_s + c.run.settle_time_s - 0.5 * h) break;
+    if (settle_from_s >= 0.0 && data.time_s >= settle_from_s + c.run.settle_time_s - 0.5 * h) {
+      finished = true;
+      break;
+    }
     if (controls.paused) {
       ++data.step;  // simulated time goes on, the coil does not move
       data.time_s = static_cast<double>(data.step) * h;
@@ -104,7 +108,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   if (data.counters.recoveries > 0) {
     result["status"] = "recovered: " + std::to_string(data.counters.recoveries) +
                        " steps failed and were undone (see counters)";
-  } else if (data.time_s >= c.run.max_sim_time_s - 0.5 * h && settle_from_s < 0.0) {
+  } else if (!finished) {
     result["status"] = "stopped at max_sim_time_s before the run finished";
   } else {
     result["status"] = "ok";

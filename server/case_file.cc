@@ -66,8 +66,8 @@ class Reader {
 };
 
 Vec3 UnitOrFail(Reader* r, const Vec3& v, const std::string& what) {
-  if (v.norm() < 1e-12) {
-    r->Fail(what + " must not be the zero vector");
+  if (!std::isfinite(v.norm()) || v.norm() < 1e-12) {
+    r->Fail(what + " must be a non-zero vector of moderate size");
     return Vec3::UnitZ();
   }
   return v.normalized();
@@ -91,8 +91,9 @@ bool ParseCoil(Reader* r, const json& j, const std::string& where, physics::Coil
   spec.shape.pitch_m = 1e-3 * r->Number(j, "pitch_mm", where, spec.primary_diameter_m * 1e3);
   spec.shape.loop_turn_rad = r->Number(j, "loop_turn_deg", where, 2.4 * 180.0 / M_PI) * M_PI / 180.0;
   const double elements = r->Number(j, "elements", where, 200.0);
-  if (elements != std::floor(elements) || elements < 2 || elements > 100000) {
+  if (!(elements == std::floor(elements) && elements >= 2 && elements <= 100000)) {
     r->Fail(where + ".elements must be a whole number from 2 to 100000");
+    return false;
   }
   spec.shape.element_count = static_cast<int>(elements);
   spec.young_modulus_pa = r->Number(j, "young_modulus_pa", where, spec.young_modulus_pa);
@@ -130,8 +131,8 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   c.name = r.String(j, "name", "case", std::nullopt);
   c.description = r.String(j, "description", "case", "");
   c.model.time_step_s = r.Number(j, "time_step_s", "case", 1e-3);
-  if (r.ok() && !(c.model.time_step_s > 0.0 && c.model.time_step_s <= 0.1)) {
-    r.Fail("case.time_step_s must lie in (0, 0.1] s");
+  if (r.ok() && !(c.model.time_step_s >= 1e-6 && c.model.time_step_s <= 0.1)) {
+    r.Fail("case.time_step_s must lie in [1e-6, 0.1] s");
   }
   c.model.gravity_m_per_s2 = r.Vector(j, "gravity_m_per_s2", "case", Vec3::Zero());
 
@@ -190,6 +191,9 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   }
   if (r.ok() && !(c.run.settle_time_s >= 0.0 && c.run.max_sim_time_s > 0.0)) {
     r.Fail("case.run.settle_time_s must be >= 0 and max_sim_time_s > 0");
+  }
+  if (r.ok() && c.run.max_sim_time_s / c.model.time_step_s > 1e8) {
+    r.Fail("case.run.max_sim_time_s / time_step_s exceeds 1e8 steps");
   }
   if (!r.ok()) return false;
   *out = std::move(c);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -38,11 +39,19 @@ bool ApplyControl(const physics::SimModel& model, const physics::CatheterPose& i
       controls->paused = false;
       return true;
     case ControlKind::kReset: {
+      // The coil goes back into the catheter; simulated time, the step
+      // count and the failure counters go on (they describe the session).
+      const double time_s = data->time_s;
+      const int64_t step = data->step;
+      const physics::SimCounters counters = data->counters;
       std::string error;
       if (!physics::MakeSimData(model, initial_tip, data, &error)) {
         *why = error;
         return false;
       }
+      data->time_s = time_s;
+      data->step = step;
+      data->counters = counters;
       *controls = Controls{};
       controls->input.tip_pose = initial_tip;
       return true;
@@ -50,6 +59,10 @@ bool ApplyControl(const physics::SimModel& model, const physics::CatheterPose& i
     case ControlKind::kDetach:
       if (data->coils[data->active_coil].detached) {
         *why = "the active coil is already detached";
+        return false;
+      }
+      if (data->catheter.deployed_length_m < model.coils[data->active_coil].length_m - 1e-9) {
+        *why = "the coil can only be detached once fully deployed";
         return false;
       }
       data->coils[data->active_coil].detached = true;
@@ -107,7 +120,11 @@ bool ParseGesture(const json& j, std::vector<TimedCommand>* out, std::string* er
       *error = where + ".t_s must be a number >= 0";
       return false;
     }
-    const std::string kind = c.value("kind", "");
+    if (!c.contains("kind") || !c["kind"].is_string()) {
+      *error = where + ".kind must be a string";
+      return false;
+    }
+    const std::string kind = c["kind"].get<std::string>();
     double v = 0.0;
     ControlCommand& cmd = tc.command;
     if (kind == "push" || kind == "pull") {
@@ -136,7 +153,8 @@ bool ParseGesture(const json& j, std::vector<TimedCommand>* out, std::string* er
       cmd.value_si = v * M_PI / 180.0;
     } else if (kind == "tip") {
       Vec3 p, d;
-      if (!Vector(c, "position_mm", &p) || !Vector(c, "direction", &d) || d.norm() < 1e-12) {
+      if (!Vector(c, "position_mm", &p) || !Vector(c, "direction", &d) || !std::isfinite(d.norm()) ||
+          d.norm() < 1e-12) {
         *error = where + " needs position_mm [x,y,z] and a non-zero direction [x,y,z]";
         return false;
       }

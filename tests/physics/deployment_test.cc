@@ -61,8 +61,8 @@ TEST_P(FreeDeployment, RecoversRestShape) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, FreeDeployment, ::testing::Values(RestShapeKind::kHelical, RestShapeKind::kThreeD),
-                         [](const ::testing::TestParamInfo<RestShapeKind>& info) {
-                           return info.param == RestShapeKind::kHelical ? std::string("Helical")
+                         [](const ::testing::TestParamInfo<RestShapeKind>& param_info) {
+                           return param_info.param == RestShapeKind::kHelical ? std::string("Helical")
                                                                          : std::string("ThreeD");
                          });
 

@@ -56,6 +56,10 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/wall", "value": {"kind": "mesh", "file": "w.stl", "units": "inch"}}])", "units"},
       {R"([{"op": "add", "path": "/catheter", "value": {"direction": [0, 0, 0]}}])", "direction"},
       {R"([{"op": "replace", "path": "/run/push_speed_mm_per_s", "value": 500}])", "push_speed"},
+      {R"([{"op": "replace", "path": "/coils/0/elements", "value": 1e10}])", "elements"},
+      {R"([{"op": "replace", "path": "/time_step_s", "value": 1e-300}])", "time_step_s"},
+      {R"([{"op": "replace", "path": "/run/max_sim_time_s", "value": 1e9}])", "max_sim_time_s"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"direction": [1e200, 1e200, 0]}}])", "direction"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
@@ -82,6 +86,8 @@ TEST(Gesture, ParsesSortsAndRejectsUnknownKinds) {
   EXPECT_FALSE(ParseGesture(json::parse(R"({"commands": [{"t_s": 0, "kind": "wiggle"}]})"), &g, &error));
   EXPECT_NE(error.find("wiggle"), std::string::npos);
   EXPECT_FALSE(ParseGesture(json::parse(R"({"commands": [{"t_s": -1, "kind": "pause"}]})"), &g, &error));
+  EXPECT_FALSE(ParseGesture(json::parse(R"({"commands": [{"t_s": 0, "kind": 3}]})"), &g, &error));
+  EXPECT_NE(error.find("kind"), std::string::npos);
 }
 
 // Feeding follows the commanded speeds exactly: 10 mm/s for 2 s, a 1 s
@@ -119,6 +125,32 @@ TEST(Batch, DefaultPushDeploysAndSettlesIntoTheRestShape) {
                           "cesr", "packing_density", "status"}) {
     EXPECT_TRUE(r.contains(key)) << key;
   }
+}
+
+// Detach only once fully deployed; reset puts the coil back in the catheter
+// while simulated time goes on; a run cut by max_sim_time_s is not "ok".
+TEST(Batch, DetachResetAndUnfinishedRuns) {
+  json j = FreeCase();
+  j["run"]["max_sim_time_s"] = 2.0;
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(j, ".", &c, &error)) << error;
+  BatchOptions options;
+  options.has_gesture = true;
+  ASSERT_TRUE(ParseGesture(json::parse(R"({"commands": [
+      {"t_s": 0, "kind": "push", "speed_mm_per_s": 10},
+      {"t_s": 0.5, "kind": "detach"},
+      {"t_s": 1.0, "kind": "reset"},
+      {"t_s": 1.0, "kind": "push", "speed_mm_per_s": 10},
+      {"t_s": 1.5, "kind": "stop"},
+      {"t_s": 5.0, "kind": "pause"}]})"),
+                           &options.gesture, &error));
+  const json r = RunBatch(c, options);
+  ASSERT_EQ(r["rejected_commands"].size(), 1u);
+  EXPECT_NE(r["rejected_commands"][0].get<std::string>().find("fully deployed"), std::string::npos);
+  EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.005, 1e-9);  // 0.5 s at 10 mm/s after the reset
+  EXPECT_NEAR(r["sim_time_s"].get<double>(), 2.0, 1e-9);
+  EXPECT_NE(r["status"].get<std::string>().find("max_sim_time_s"), std::string::npos);
 }
 
 TEST(Batch, WallsNeedTheContactModel) {
