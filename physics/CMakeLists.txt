@@ -12,6 +12,7 @@ add_library(coilsim_physics STATIC
   sim.cc
   free_motion.cc
   step.cc
-  shape_compare.cc)
+  shape_compare.cc
+  contact_solver.cc)
 target_include_directories(coilsim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_physics PUBLIC Eigen3::Eigen PRIVATE coilsim_warnings)

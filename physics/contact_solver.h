@@ -1,0 +1,67 @@
+#pragma once
+// Signorini-Coulomb contact response (paper section 3, eqs. 2-4): block
+// Gauss-Seidel on the compliance W in contact space, after Duriez et al.
+// (IEEE TVCG 2006) and Jourdan, Alart & Jean (CMAME 1998).
+//
+// The problem, in FCLIB's "local" form (Acary et al., INRIA RT-0444): for m
+// contacts with frames [n t s], find the reactions r and the relative
+// displacements u (3m each, [n, t, s] per contact) with
+//   u = W r + q,
+//   0 <= u_n  _|_  r_n >= 0                   (Signorini, eq. 2),
+//   |r_T| <= mu r_n, and r_T = -mu r_n u_T/|u_T| when u_T != 0   (Coulomb, eq. 3).
+// In the coil simulation u is the displacement of the step (m; u_n the gap),
+// r the contact force (N) and W (m/N) the sum of the coil's and the wall's
+// compliances (eqs. 4, 5).
+//
+// Each Gauss-Seidel sweep visits the contacts in order and solves the local
+// 3x3 problem of one contact exactly (open, stick, or slide on the cone's
+// boundary), the others held fixed. Convergence is measured by the natural-map
+// residual ||r - P_K(r - (u + mu |u_T| e_n))|| / (1 + ||q||) (De Saxce's
+// modified velocity), the stopping test the FCLIB report recommends.
+#include <Eigen/Core>
+
+namespace coilsim::physics {
+
+struct LocalContactProblem {
+  int contact_count = 0;  // m
+  Eigen::MatrixXd w;      // 3m x 3m, compliance (m/N in the simulation)
+  Eigen::VectorXd q;      // 3m, free relative displacement (m)
+  Eigen::VectorXd mu;     // m, friction coefficients
+};
+
+struct ContactSolverParams {
+  double tolerance = 1e-8;     // 1, natural-map residual to reach
+  int max_iterations = 1000;   // 1, Gauss-Seidel sweeps at most
+};
+
+enum class ContactSolverStatus { kConverged, kMaxIterations, kNonFinite };
+
+struct ContactSolverStats {
+  int iterations = 0;       // 1, sweeps done
+  double residual = 0.0;    // 1, natural-map residual at the end
+  ContactSolverStatus status = ContactSolverStatus::kConverged;
+  int sticking = 0;         // 1, contacts in stick at the end (r inside the cone, r_n > 0)
+  int sliding = 0;          // 1, contacts sliding (r on the cone's boundary, r_n > 0)
+  int open = 0;             // 1, contacts with r = 0
+};
+
+// Solves the problem; `r` is the warm start on entry and the answer on exit
+// (resized and zeroed when its size is wrong); `u` receives W r + q.
+ContactSolverStats SolveContacts(const LocalContactProblem& problem, const ContactSolverParams& params,
+                                 Eigen::VectorXd* r, Eigen::VectorXd* u);
+
+// The same on views (blocks of preallocated storage: no allocation). w is
+// 3m x 3m, q, r, u are 3m, mu is m; r holds the warm start.
+ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u);
+
+// The natural-map residual of (r, u) for the problem, as defined above.
+double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::VectorXd& r, const Eigen::VectorXd& u);
+double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& mu,
+                          const Eigen::Ref<const Eigen::VectorXd>& r, const Eigen::Ref<const Eigen::VectorXd>& u);
+
+// Projection onto the Coulomb cone {|x_T| <= mu x_n}.
+Eigen::Vector3d ProjectOntoCone(const Eigen::Vector3d& x, double mu);
+
+}  // namespace coilsim::physics

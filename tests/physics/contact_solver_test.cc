@@ -1,0 +1,108 @@
+// Signorini-Coulomb solver against answers computed by hand.
+#include "physics/contact_solver.h"
+
+#include <gtest/gtest.h>
+
+namespace coilsim::physics {
+namespace {
+
+LocalContactProblem OneContact(double wn, double wt, const Eigen::Vector3d& q, double mu) {
+  LocalContactProblem p;
+  p.contact_count = 1;
+  p.w = Eigen::Vector3d(wn, wt, wt).asDiagonal();
+  p.q = q;
+  p.mu = Eigen::VectorXd::Constant(1, mu);
+  return p;
+}
+
+TEST(ContactSolver, NoContactGivesZeroForce) {
+  const LocalContactProblem p = OneContact(2.0, 3.0, Eigen::Vector3d(0.1, 0.5, -0.2), 0.3);
+  Eigen::VectorXd r, u;
+  const ContactSolverStats s = SolveContacts(p, ContactSolverParams{}, &r, &u);
+  EXPECT_EQ(s.status, ContactSolverStatus::kConverged);
+  EXPECT_EQ(r.norm(), 0.0);
+  EXPECT_EQ(s.open, 1);
+}
+
+// Pressed by a free penetration g, pulled sideways by a free slip q_t:
+// stick needs |q_t| / w_t <= mu g / w_n; then u = 0 and r = -W^-1 q.
+TEST(ContactSolver, BelowTheConeItSticks) {
+  const double wn = 2.0, wt = 4.0, g = 1.0, mu = 0.5;
+  const double qt = 0.9 * mu * g / wn * wt;  // 90 % of the cone
+  const LocalContactProblem p = OneContact(wn, wt, Eigen::Vector3d(-g, qt, 0.0), mu);
+  Eigen::VectorXd r, u;
+  const ContactSolverStats s = SolveContacts(p, ContactSolverParams{}, &r, &u);
+  EXPECT_EQ(s.status, ContactSolverStatus::kConverged);
+  EXPECT_EQ(s.sticking, 1);
+  EXPECT_NEAR(r[0], g / wn, 1e-14);
+  EXPECT_NEAR(r[1], -qt / wt, 1e-14);
+  EXPECT_NEAR(r[2], 0.0, 1e-14);
+  EXPECT_LT(u.norm(), 1e-14);  // zero slip, zero gap
+}
+
+// Above the cone it slides: the force sits on the cone's boundary, opposite
+// the motion, and the slip is what the friction could not hold back.
+TEST(ContactSolver, AboveTheConeItSlidesOnTheConeBoundary) {
+  const double wn = 2.0, wt = 4.0, g = 1.0, mu = 0.5;
+  const Eigen::Vector2d direction(0.6, -0.8);
+  const Eigen::Vector2d qt = 1.5 * mu * g / wn * wt * direction;  // 150 % of the cone
+  const LocalContactProblem p = OneContact(wn, wt, Eigen::Vector3d(-g, qt[0], qt[1]), mu);
+  Eigen::VectorXd r, u;
+  const ContactSolverStats s = SolveContacts(p, ContactSolverParams{}, &r, &u);
+  EXPECT_EQ(s.status, ContactSolverStatus::kConverged);
+  EXPECT_EQ(s.sliding, 1);
+  const double rn = g / wn;
+  EXPECT_NEAR(r[0], rn, 1e-14);
+  EXPECT_NEAR(r.tail<2>().norm(), mu * rn, 1e-13);
+  EXPECT_NEAR(r.tail<2>().normalized().dot(-direction), 1.0, 1e-13);
+  EXPECT_NEAR(u[0], 0.0, 1e-14);
+  const Eigen::Vector2d slip = qt + wt * r.tail<2>();
+  EXPECT_NEAR((u.tail<2>() - slip).norm(), 0.0, 1e-13);
+  EXPECT_NEAR(slip.normalized().dot(direction), 1.0, 1e-13);
+}
+
+// Two contacts coupled through W = [A B; B A], A = 2 I, B = diag(1, .5, .5).
+// Both pressed (q_n = -1, -0.4): the coupled normal solve would pull contact 2
+// (r_2n = -1/15 < 0), so contact 2 opens and contact 1 carries r_1n = 1/2,
+// leaving contact 2 a gap u_2n = -0.4 + 1/2 = 0.1. Contact 1 also has a free
+// slip 0.3 that stays within its cone: r_1t = -0.15, and contact 2 slips by
+// B_t r_1t = -0.075.
+TEST(ContactSolver, TwoCoupledContacts) {
+  LocalContactProblem p;
+  p.contact_count = 2;
+  p.w = Eigen::MatrixXd::Zero(6, 6);
+  p.w.block<3, 3>(0, 0) = 2.0 * Eigen::Matrix3d::Identity();
+  p.w.block<3, 3>(3, 3) = 2.0 * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d b = Eigen::Vector3d(1.0, 0.5, 0.5).asDiagonal();
+  p.w.block<3, 3>(0, 3) = b;
+  p.w.block<3, 3>(3, 0) = b;
+  p.q.resize(6);
+  p.q << -1.0, 0.3, 0.0, -0.4, 0.0, 0.0;
+  p.mu = Eigen::Vector2d(0.5, 0.5);
+  Eigen::VectorXd r, u;
+  const ContactSolverStats s = SolveContacts(p, ContactSolverParams{}, &r, &u);
+  EXPECT_EQ(s.status, ContactSolverStatus::kConverged);
+  EXPECT_NEAR(r[0], 0.5, 1e-10);
+  EXPECT_NEAR(r[1], -0.15, 1e-10);
+  EXPECT_NEAR(r[2], 0.0, 1e-10);
+  EXPECT_LT(r.tail<3>().norm(), 1e-10);
+  EXPECT_NEAR(u[3], 0.1, 1e-10);
+  EXPECT_NEAR(u[4], -0.075, 1e-10);
+  EXPECT_LT(u.head<3>().norm(), 1e-10);
+  EXPECT_EQ(s.sticking, 1);
+  EXPECT_EQ(s.open, 1);
+}
+
+TEST(ContactSolver, ConeProjection) {
+  const double mu = 0.5;
+  EXPECT_EQ(ProjectOntoCone(Eigen::Vector3d(1.0, 0.3, 0.0), mu), Eigen::Vector3d(1.0, 0.3, 0.0));
+  EXPECT_EQ(ProjectOntoCone(Eigen::Vector3d(-1.0, 0.1, 0.0), mu), Eigen::Vector3d::Zero());
+  const Eigen::Vector3d p = ProjectOntoCone(Eigen::Vector3d(1.0, 2.0, 0.0), mu);
+  EXPECT_NEAR(p[1], mu * p[0], 1e-15);
+  // The residual is orthogonal to the cone's boundary at p.
+  const Eigen::Vector3d d = Eigen::Vector3d(1.0, 2.0, 0.0) - p;
+  EXPECT_NEAR(d.dot(p), 0.0, 1e-14);
+}
+
+}  // namespace
+}  // namespace coilsim::physics
