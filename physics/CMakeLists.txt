@@ -13,6 +13,11 @@ add_library(coilsim_physics STATIC
   free_motion.cc
   step.cc
   shape_compare.cc
-  contact_solver.cc)
+  contact_solver.cc
+  geometry.cc
+  wall.cc
+  collision.cc
+  contact_response.cc)
 target_include_directories(coilsim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(coilsim_physics PUBLIC Eigen3::Eigen PRIVATE coilsim_warnings)
+find_package(fcl REQUIRED)
+target_link_libraries(coilsim_physics PUBLIC Eigen3::Eigen PRIVATE fcl coilsim_warnings)

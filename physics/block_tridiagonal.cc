@@ -54,4 +54,15 @@ void BlockTridiagonal::Solve(Eigen::VectorXd* b) const {
   }
 }
 
+void BlockTridiagonal::SolveColumns(Eigen::Ref<Eigen::MatrixXd> x) const {
+  const int n = block_count();
+  for (int i = 1; i < n; ++i) {
+    x.middleRows<6>(6 * i).noalias() -= gain_[i - 1].transpose() * x.middleRows<6>(6 * i - 6);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    pivot_[i].solveInPlace(x.middleRows<6>(6 * i));
+    if (i + 1 < n) x.middleRows<6>(6 * i).noalias() -= gain_[i] * x.middleRows<6>(6 * i + 6);
+  }
+}
+
 }  // namespace coilsim::physics

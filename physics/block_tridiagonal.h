@@ -34,6 +34,8 @@ class BlockTridiagonal {
   bool Factorize();
   // Solves A x = b in place (b becomes x); needs a successful Factorize().
   void Solve(Eigen::VectorXd* b) const;
+  // The same for several right-hand sides at once (6 * block_count rows).
+  void SolveColumns(Eigen::Ref<Eigen::MatrixXd> b) const;
 
  private:
   std::vector<Mat6> diag_;

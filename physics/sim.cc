@@ -1,5 +1,6 @@
 #include "physics/sim.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace coilsim::physics {
@@ -23,8 +24,15 @@ bool MakeSimData(const SimModel& model, const CatheterPose& tip, SimData* data, 
     return false;
   }
   SimData& d = *data;
-  d = SimData{};
+  // Reset the session state; the workspace is (re)sized by LoadCoil.
+  d.time_s = 0.0;
+  d.step = 0;
+  d.active_coil = 0;
+  d.catheter = CatheterState{};
   d.catheter.pose = tip;
+  d.stats = StepStats{};
+  d.contact_stats = ContactStepStats{};
+  d.counters = SimCounters{};
   int max_nodes = 0;
   d.coils.resize(model.coils.size());
   for (size_t c = 0; c < model.coils.size(); ++c) {
@@ -69,6 +77,42 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.target_x_m.assign(n, Vec3::Zero());
   d.target_q.assign(n, Quat::Identity());
   d.last_good = coil;
+
+  // Contacts: storage for max_contacts, the broad phase over this coil's
+  // segments plus every detached coil's segments (fixed obstacles).
+  const int cap = std::max(model.contact.max_contacts, 1);
+  d.contacts.clear();
+  d.contacts.reserve(cap);
+  d.candidate_triangles.clear();
+  d.candidate_triangles.reserve(4 * model.contact.max_triangles_per_segment + 16);
+  d.pairs.clear();
+  d.pairs.reserve(16 * n + 64);
+  d.obstacle_segments.clear();
+  for (int c = 0; c < static_cast<int>(d.coils.size()); ++c) {
+    if (c == index || !d.coils[c].detached) continue;
+    for (int k = 0; k + 1 < static_cast<int>(d.coils[c].pose.x_m.size()); ++k) d.obstacle_segments.emplace_back(c, k);
+  }
+  const int segments = cm.element_count;
+  d.broadphase.Resize(segments + static_cast<int>(d.obstacle_segments.size()));
+  const double radius = 0.5 * cm.spec.primary_diameter_m + 0.5 * model.contact.alarm_distance_m;
+  for (size_t s = 0; s < d.obstacle_segments.size(); ++s) {
+    const auto& [c, k] = d.obstacle_segments[s];
+    d.broadphase.Set(segments + static_cast<int>(s), d.coils[c].pose.x_m[k], d.coils[c].pose.x_m[k + 1], radius,
+                     true);
+  }
+  d.compliance_columns.setZero(6 * n, 3 * cap);
+  d.contact_w.setZero(3 * cap, 3 * cap);
+  d.contact_q.setZero(3 * cap);
+  d.contact_r.setZero(3 * cap);
+  d.contact_u.setZero(3 * cap);
+  d.contact_mu.setZero(cap);
+  d.correction.setZero(6 * n);
+  d.contact_indentation.assign(cap, 0.0);
+  d.previous_contacts.clear();
+  d.previous_contacts.reserve(cap);
+  d.previous_forces_n.clear();
+  d.previous_forces_n.reserve(cap);
+  d.contact_stats = ContactStepStats{};
 }
 
 double ActiveCoilEnergy(const SimModel& model, const SimData& data) {

@@ -9,10 +9,16 @@
 
 #include <Eigen/Core>
 
+#include <memory>
+#include <utility>
+
 #include "physics/block_tridiagonal.h"
 #include "physics/catheter.h"
 #include "physics/chain_assembly.h"
 #include "physics/coil_model.h"
+#include "physics/collision.h"
+#include "physics/contact.h"
+#include "physics/wall.h"
 
 namespace coilsim::physics {
 
@@ -22,6 +28,8 @@ struct SimModel {
   Vec3 gravity_m_per_s2 = Vec3::Zero();          // m/s^2, in W
   double max_push_speed_m_per_s = 0.05;          // m/s, limit of |push speed|
   double max_rotation_rate_rad_per_s = 2.0 * M_PI;  // rad/s, limit of |rotation rate|
+  std::shared_ptr<const WallModel> wall;         // null: free space
+  ContactParams contact;
 };
 
 enum class FeedMode { kSpeed, kTargetLength };
@@ -51,11 +59,27 @@ struct StepStats {
   StepStatus status = StepStatus::kOk;
 };
 
+struct ContactStepStats {
+  int count = 0;                  // 1, contacts in the step
+  int wall = 0, self = 0, obstacle = 0;
+  int iterations = 0;             // 1, Gauss-Seidel sweeps
+  double residual = 0.0;          // 1, natural-map residual (scaled problem)
+  ContactSolverStatus solver_status = ContactSolverStatus::kConverged;
+  int sticking = 0, sliding = 0;  // 1, contacts in each state at the solution
+  double max_wall_indentation_m = 0.0;  // m, largest wall displacement (W_wall f)_n
+  double max_wall_penetration_m = 0.0;  // m, after the correction (MeasurePenetration)
+  double max_self_penetration_m = 0.0;  // m, after the correction
+};
+
 struct SimCounters {
   int64_t factorization_failures = 0;  // steps whose tangent was not positive definite
   int64_t non_finite_states = 0;       // steps that produced NaN or infinity
   int64_t recoveries = 0;              // steps undone (last good state restored)
   int64_t line_searches = 0;           // steps whose increment had to be shortened
+  int64_t contact_not_converged = 0;   // steps whose contact solve stopped at max iterations
+  int64_t contact_overflows = 0;       // steps with more contacts than storage (deepest kept)
+  int64_t stick_contact_steps = 0;     // sum over steps of contacts sticking
+  int64_t slip_contact_steps = 0;      // sum over steps of contacts sliding
 };
 
 struct SimData {
@@ -65,6 +89,7 @@ struct SimData {
   CatheterState catheter;   // at the end of the last step
   std::vector<CoilData> coils;  // one per coil of the sequence
   StepStats stats;
+  ContactStepStats contact_stats;
   SimCounters counters;
 
   // Workspace, sized once by MakeSimData.
@@ -79,6 +104,21 @@ struct SimData {
   CatheterState last_good_catheter;
   std::vector<Vec3> target_x_m;  // m, held node targets at the end of the step
   std::vector<Quat> target_q;
+
+  // Contact workspace, sized once per coil by LoadCoil.
+  std::vector<Contact> contacts;
+  int contact_overflow = 0;
+  std::vector<int> candidate_triangles;
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<std::pair<int, int>> obstacle_segments;  // (coil, element) of detached coils
+  WallQuery wall_query;
+  SegmentBroadphase broadphase;
+  Eigen::MatrixXd compliance_columns;  // 6(N+1) x 3 max_contacts: X = C H^T
+  Eigen::MatrixXd contact_w;           // 3 max x 3 max
+  Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
+  std::vector<double> contact_indentation;
+  std::vector<Contact> previous_contacts;       // last step's contacts, for the warm start
+  std::vector<Vec3> previous_forces_n;          // N, their forces in W (on `element`)
 };
 
 // Validates and sizes `data` for `model`, the coil held in the catheter at `tip`.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physics/contact_response.h"
 #include "physics/free_motion.h"
 
 namespace coilsim::physics {
@@ -63,6 +64,17 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   d.last_good_catheter = d.catheter;
   AdvanceCatheter(model, input, data);
   StepStatus status = FreeMotion(model, data);
+  d.contact_stats = ContactStepStats{};
+  if (status == StepStatus::kOk && model.contact.enabled) {
+    DetectCollisions(model, data);
+    ContactResponse(model, data);
+    if (d.contact_overflow > 0) ++d.counters.contact_overflows;
+    if (d.contact_stats.count > 0 && d.contact_stats.solver_status != ContactSolverStatus::kConverged) {
+      ++d.counters.contact_not_converged;
+    }
+    d.counters.stick_contact_steps += d.contact_stats.sticking;
+    d.counters.slip_contact_steps += d.contact_stats.sliding;
+  }
   if (status == StepStatus::kOk && !IsFinite(coil)) status = StepStatus::kNonFinite;
   if (status != StepStatus::kOk) {
     if (status == StepStatus::kFactorizationFailed) ++d.counters.factorization_failures;

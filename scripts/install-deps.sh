@@ -6,10 +6,13 @@ set -euo pipefail
 packages=(
   g++ make cmake ninja-build pkg-config   # toolchain
   libeigen3-dev                           # linear algebra (physics)
+  libfcl-dev                              # collision detection (physics)
+  libvtk9-dev                             # mesh and image I/O, marching cubes (segmentation)
   libfastrtps-dev libfastcdr-dev          # Fast DDS 2.9 (server, clients)
   fastddsgen default-jre-headless         # IDL compiler, run at build time (needs Java)
   nlohmann-json3-dev                      # case, gesture and result files
   libgtest-dev libbenchmark-dev           # tests and benchmarks
+  libfclib-dev                            # FCLIB contact problems (tests/fclib)
 )
 
 missing=()

@@ -3,9 +3,11 @@
 add_library(coilsim_server STATIC
   case_file.cc
   gesture.cc
-  batch.cc)
+  batch.cc
+  wall_builder.cc)
 target_include_directories(coilsim_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(coilsim_server PUBLIC coilsim_physics nlohmann_json::nlohmann_json PRIVATE coilsim_warnings)
+target_link_libraries(coilsim_server PUBLIC coilsim_physics coilsim_segmentation nlohmann_json::nlohmann_json
+                      PRIVATE coilsim_warnings)
 target_compile_definitions(coilsim_server PUBLIC COILSIM_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 
 add_executable(coilsim-server main.cc)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "physics/contact_response.h"
 #include "physics/shape_compare.h"
 #include "physics/step.h"
 
@@ -23,10 +24,6 @@ double Percentile(std::vector<double> v, double q) {
 json RunBatch(const Case& c, const BatchOptions& options) {
   json result;
   result["case"] = c.name;
-  if (c.wall.kind != WallKind::kNone) {
-    result["status"] = "unsupported: this version has no contact model yet, so only wall kind \"none\" can run";
-    return result;
-  }
   physics::SimData data;
   std::string error;
   if (!physics::MakeSimData(c.model, c.tip, &data, &error)) {
@@ -45,6 +42,8 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   std::vector<double> step_ms;
   step_ms.reserve(static_cast<size_t>(std::min(c.run.max_sim_time_s / h + 1.0, 1e7)));
   std::vector<std::string> rejected;
+  int contacts_max = 0, max_iterations = 0;
+  double max_wall_penetration = 0.0, max_self_penetration = 0.0, max_indentation = 0.0, max_residual = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
 
   while (data.time_s < c.run.max_sim_time_s - 0.5 * h) {
@@ -74,6 +73,16 @@ json RunBatch(const Case& c, const BatchOptions& options) {
     physics::Step(c.model, controls.input, &data);
     const auto t1 = std::chrono::steady_clock::now();
     step_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    // Penetrations are measured on the corrected geometry at every step (not
+    // part of the timed step).
+    const physics::ContactStepStats& cs = data.contact_stats;
+    if (cs.count > 0) physics::MeasurePenetration(c.model, &data);
+    contacts_max = std::max(contacts_max, cs.count);
+    max_wall_penetration = std::max(max_wall_penetration, cs.max_wall_penetration_m);
+    max_self_penetration = std::max(max_self_penetration, cs.max_self_penetration_m);
+    max_indentation = std::max(max_indentation, cs.max_wall_indentation_m);
+    max_iterations = std::max(max_iterations, cs.iterations);
+    if (cs.count > 0) max_residual = std::max(max_residual, cs.residual);
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -94,10 +103,18 @@ json RunBatch(const Case& c, const BatchOptions& options) {
                             {"p99", Percentile(step_ms, 0.99)},
                             {"max", step_ms.empty() ? 0.0 : *std::max_element(step_ms.begin(), step_ms.end())}};
   result["rest_shape_rms_m"] = physics::RigidAlignedRms(coil.rest_positions_m, state.pose.x_m);
-  // Filled by the Contacts and Metrics issues; null means "not computed".
-  result["contacts_max"] = 0;
-  result["max_wall_penetration_m"] = nullptr;
-  result["max_self_penetration_m"] = nullptr;
+  const bool contacts = c.model.contact.enabled;
+  result["contacts_max"] = contacts_max;
+  result["max_wall_penetration_m"] = contacts && c.model.wall ? json(max_wall_penetration) : json(nullptr);
+  result["max_self_penetration_m"] = contacts ? json(max_self_penetration) : json(nullptr);
+  result["max_wall_indentation_m"] = contacts && c.model.wall ? json(max_indentation) : json(nullptr);
+  result["contact_solver"] = {{"max_iterations", max_iterations},
+                              {"max_residual", max_residual},
+                              {"not_converged_steps", data.counters.contact_not_converged},
+                              {"overflow_steps", data.counters.contact_overflows}};
+  result["stick_contact_steps"] = data.counters.stick_contact_steps;
+  result["slip_contact_steps"] = data.counters.slip_contact_steps;
+  // Filled by the Metrics issue; null means "not computed".
   result["cesr"] = nullptr;
   result["packing_density"] = nullptr;
   result["counters"] = {{"recoveries", data.counters.recoveries},

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "server/wall_builder.h"
+
 namespace coilsim::server {
 namespace {
 
@@ -144,6 +146,14 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
     c.wall.kind = WallKind::kSphere;
     c.wall.inner_diameter_m = 1e-3 * r.Number(wall, "inner_diameter_mm", "case.wall", std::nullopt);
     c.wall.center_m = 1e-3 * r.Vector(wall, "center_mm", "case.wall", Vec3::Zero());
+    c.wall.subdivisions = static_cast<int>(r.Number(wall, "subdivisions", "case.wall", 4.0));
+    if (r.ok() && (c.wall.subdivisions < 1 || c.wall.subdivisions > 7)) r.Fail("case.wall.subdivisions must be 1..7");
+  } else if (kind == "sidewall") {
+    c.wall.kind = WallKind::kSidewall;
+    c.wall.vessel_radius_m = 1e-3 * r.Number(wall, "vessel_radius_mm", "case.wall", 2.0);
+    c.wall.vessel_length_m = 1e-3 * r.Number(wall, "vessel_length_mm", "case.wall", 20.0);
+    c.wall.sac_diameter_m = 1e-3 * r.Number(wall, "sac_diameter_mm", "case.wall", 6.0);
+    c.wall.neck_diameter_m = 1e-3 * r.Number(wall, "neck_diameter_mm", "case.wall", 4.0);
   } else if (kind == "mesh") {
     c.wall.kind = WallKind::kMesh;
     const std::string file = r.String(wall, "file", "case.wall", std::nullopt);
@@ -157,8 +167,29 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
       r.Fail("case.wall.units must be \"mm\" or \"m\"");
     }
   } else if (r.ok()) {
-    r.Fail("case.wall.kind must be \"none\", \"sphere\" or \"mesh\", got \"" + kind + "\"");
+    r.Fail("case.wall.kind must be \"none\", \"sphere\", \"sidewall\" or \"mesh\", got \"" + kind + "\"");
   }
+  c.wall.compliance.elasticity_pa = r.Number(wall, "elasticity_pa", "case.wall", c.wall.compliance.elasticity_pa);
+  c.wall.compliance.falloff_m = 1e-3 * r.Number(wall, "falloff_mm", "case.wall", 1e3 * c.wall.compliance.falloff_m);
+
+  const json contact = j.value("contact", json::object());
+  physics::ContactParams& cp = c.model.contact;
+  if (contact.contains("enabled") && !contact["enabled"].is_boolean()) r.Fail("case.contact.enabled must be true or false");
+  cp.enabled = contact.contains("enabled") && contact["enabled"].is_boolean() ? contact["enabled"].get<bool>() : true;
+  cp.alarm_distance_m = 1e-3 * r.Number(contact, "alarm_distance_mm", "case.contact", 1e3 * cp.alarm_distance_m);
+  cp.wall_friction = r.Number(contact, "wall_friction", "case.contact", cp.wall_friction);
+  cp.self_friction = r.Number(contact, "self_friction", "case.contact", cp.self_friction);
+  cp.solver.tolerance = r.Number(contact, "tolerance", "case.contact", cp.solver.tolerance);
+  const double max_iterations = r.Number(contact, "max_iterations", "case.contact", cp.solver.max_iterations);
+  const double max_contacts = r.Number(contact, "max_contacts", "case.contact", cp.max_contacts);
+  if (r.ok() && !(cp.alarm_distance_m > 0.0 && cp.wall_friction >= 0.0 && cp.self_friction >= 0.0 &&
+                  cp.solver.tolerance > 0.0 && max_iterations >= 1 && max_iterations <= 1e6 && max_contacts >= 1 &&
+                  max_contacts <= 5000)) {
+    r.Fail("case.contact: alarm_distance_mm and tolerance must be > 0, frictions >= 0, max_iterations 1..1e6, "
+           "max_contacts 1..5000");
+  }
+  cp.solver.max_iterations = static_cast<int>(max_iterations);
+  cp.max_contacts = static_cast<int>(max_contacts);
 
   const json neck = j.value("neck", json::object());
   c.neck.point_m = 1e-3 * r.Vector(neck, "point_mm", "case.neck", Vec3::Zero());
@@ -196,6 +227,7 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
     r.Fail("case.run.max_sim_time_s / time_step_s exceeds 1e8 steps");
   }
   if (!r.ok()) return false;
+  if (!BuildWall(j.contains("neck"), &c, error)) return false;
   *out = std::move(c);
   return true;
 }
@@ -226,6 +258,7 @@ const char* DefaultCaseJson() {
   "description": "Built-in default: a 100 mm helical 10-coil (loop 6 mm, 200 beams) pushed into free space at 10 mm/s",
   "time_step_s": 0.001,
   "wall": {"kind": "none"},
+  "contact": {"enabled": false},
   "catheter": {"tip_mm": [0, 0, 0], "direction": [0, 0, 1]},
   "coils": [{"shape": "helical", "length_mm": 100, "loop_diameter_mm": 6, "primary_diameter_mm": 0.254,
              "pitch_mm": 0.254, "elements": 200}],

@@ -12,14 +12,20 @@
 
 namespace coilsim::server {
 
-enum class WallKind { kNone, kSphere, kMesh };
+enum class WallKind { kNone, kSphere, kSidewall, kMesh };
 
 struct WallSpec {
   WallKind kind = WallKind::kNone;
-  double inner_diameter_m = 0.0;               // m, sphere
+  double inner_diameter_m = 0.0;                   // m, sphere
   physics::Vec3 center_m = physics::Vec3::Zero();  // m, sphere centre in W
-  std::string mesh_path;                       // mesh file (kind mesh)
-  double mesh_unit_m = 1e-3;                   // m per file unit
+  int subdivisions = 4;                            // 1, sphere: icosphere subdivisions (20 * 4^s triangles)
+  double vessel_radius_m = 2e-3;                   // m, sidewall: parent vessel radius
+  double vessel_length_m = 20e-3;                  // m, sidewall: parent vessel length (along x)
+  double sac_diameter_m = 6e-3;                    // m, sidewall: sac diameter
+  double neck_diameter_m = 4e-3;                   // m, sidewall: neck length along the vessel
+  std::string mesh_path;                           // mesh file (kind mesh)
+  double mesh_unit_m = 1e-3;                       // m per file unit
+  physics::WallCompliance compliance;
 };
 
 struct NeckPlane {
@@ -37,6 +43,7 @@ struct Case {
   std::string name;
   std::string description;
   WallSpec wall;
+  physics::WallMesh wall_mesh;  // the built wall (empty for free space)
   NeckPlane neck;
   physics::CatheterPose tip;
   physics::SimModel model;

@@ -17,6 +17,7 @@ SimModel MakeModel(RestShapeKind kind, int elements, double length_m) {
   std::string error;
   if (!BuildCoilModel(spec, &coil, &error)) std::abort();
   model.coils.push_back(coil);
+  model.contact.enabled = false;  // free motion alone
   return model;
 }
 

@@ -20,6 +20,7 @@ SimModel MakeModel() {
   std::string error;
   EXPECT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
   model.coils.push_back(coil);
+  model.contact.enabled = false;  // the mechanics alone
   return model;
 }
 

@@ -22,6 +22,7 @@ SimModel MakeModel(RestShapeKind kind) {
   EXPECT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
   model.coils.push_back(coil);
   model.time_step_s = 1e-3;
+  model.contact.enabled = false;  // the mechanics alone (the 3D rest shape crosses itself)
   return model;
 }
 

@@ -153,14 +153,34 @@ TEST(Batch, DetachResetAndUnfinishedRuns) {
   EXPECT_NE(r["status"].get<std::string>().find("max_sim_time_s"), std::string::npos);
 }
 
-TEST(Batch, WallsNeedTheContactModel) {
+// A coil pushed into a closed 6 mm sphere meets the wall after about 4 mm
+// (tip 1.5 mm below the centre, straight up): contacts appear and are solved.
+TEST(Batch, SphereWallProducesContacts) {
   json j = FreeCase();
-  j["wall"] = {{"kind", "sphere"}, {"inner_diameter_mm", 6}};
+  j["wall"] = {{"kind", "sphere"}, {"inner_diameter_mm", 6}, {"subdivisions", 3}};
+  j["catheter"] = {{"tip_mm", {0, 0, -1.5}}, {"direction", {0, 0, 1}}};
+  j["coils"][0]["rayleigh_stiffness_s"] = 1e-2;
+  j["run"]["max_sim_time_s"] = 0.5;
   Case c;
   std::string error;
   ASSERT_TRUE(ParseCase(j, ".", &c, &error)) << error;
+  ASSERT_NE(c.model.wall, nullptr);
+  EXPECT_EQ(c.model.wall->mesh().triangles.size(), 1280u);
   const json r = RunBatch(c, BatchOptions{});
-  EXPECT_NE(r["status"].get<std::string>().find("unsupported"), std::string::npos);
+  EXPECT_GT(r["contacts_max"].get<int>(), 0);
+  EXPECT_TRUE(r["max_wall_penetration_m"].is_number());
+  EXPECT_EQ(r["counters"]["recoveries"], 0);
+}
+
+TEST(CaseFile, BadWallsAreRejected) {
+  json j = FreeCase();
+  j["wall"] = {{"kind", "mesh"}, {"file", "/nonexistent/wall.stl"}, {"units", "mm"}};
+  Case c;
+  std::string error;
+  EXPECT_FALSE(ParseCase(j, ".", &c, &error));
+  EXPECT_NE(error.find("wall.stl"), std::string::npos) << error;
+  j["wall"] = {{"kind", "sidewall"}, {"sac_diameter_mm", 6}, {"neck_diameter_mm", 9}};
+  EXPECT_FALSE(ParseCase(j, ".", &c, &error));
 }
 
 }  // namespace

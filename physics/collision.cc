@@ -1,0 +1,288 @@
+#include "physics/collision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include "physics/geometry.h"
+#include "physics/sim.h"
+
+namespace coilsim::physics {
+
+struct SegmentBroadphase::Impl {
+  std::vector<std::shared_ptr<fcl::Capsuled>> shapes;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<uint8_t> registered;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  bool dirty = true;
+};
+
+SegmentBroadphase::SegmentBroadphase() : impl_(std::make_unique<Impl>()) {}
+SegmentBroadphase::~SegmentBroadphase() = default;
+SegmentBroadphase::SegmentBroadphase(SegmentBroadphase&&) noexcept = default;
+SegmentBroadphase& SegmentBroadphase::operator=(SegmentBroadphase&&) noexcept = default;
+
+void SegmentBroadphase::Resize(int count) {
+  impl_ = std::make_unique<Impl>();
+  impl_->shapes.resize(count);
+  impl_->objects.resize(count);
+  impl_->registered.assign(count, 0);
+  for (int i = 0; i < count; ++i) {
+    impl_->shapes[i] = std::make_shared<fcl::Capsuled>(1e-4, 1e-4);
+    impl_->objects[i] = std::make_unique<fcl::CollisionObjectd>(impl_->shapes[i], fcl::Transform3d::Identity());
+    impl_->objects[i]->setUserData(reinterpret_cast<void*>(static_cast<intptr_t>(i)));
+  }
+}
+
+void SegmentBroadphase::Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool active) {
+  Impl& s = *impl_;
+  if (!active) {
+    if (s.registered[id]) {
+      s.manager.unregisterObject(s.objects[id].get());
+      s.registered[id] = 0;
+    }
+    return;
+  }
+  const Vec3 axis = q - p;
+  const double length = std::max(axis.norm(), 1e-12);
+  s.shapes[id]->radius = radius_m;
+  s.shapes[id]->lz = length;
+  s.shapes[id]->computeLocalAABB();
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+  pose.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), axis / length).toRotationMatrix();
+  pose.translation() = 0.5 * (p + q);
+  s.objects[id]->setTransform(pose);
+  s.objects[id]->computeAABB();
+  if (!s.registered[id]) {
+    s.manager.registerObject(s.objects[id].get());
+    s.registered[id] = 1;
+    s.dirty = true;
+  }
+}
+
+namespace {
+
+bool CollectPair(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+  auto* pairs = static_cast<std::vector<std::pair<int, int>>*>(data);
+  const int i = static_cast<int>(reinterpret_cast<intptr_t>(a->getUserData()));
+  const int j = static_cast<int>(reinterpret_cast<intptr_t>(b->getUserData()));
+  pairs->emplace_back(std::min(i, j), std::max(i, j));
+  return false;  // keep going
+}
+
+void CompleteFrame(Contact* c) {
+  const Vec3& n = c->normal;
+  const Vec3 seed = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  c->tangent1 = (seed - seed.dot(n) * n).normalized();
+  c->tangent2 = n.cross(c->tangent1);
+}
+
+Vec3 PointOn(const CoilPose& pose, int element, double xi) {
+  return (1.0 - xi) * pose.x_m[element] + xi * pose.x_m[element + 1];
+}
+
+}  // namespace
+
+void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs) {
+  Impl& s = *impl_;
+  if (s.dirty) {
+    s.manager.setup();
+    s.dirty = false;
+  } else {
+    s.manager.update();
+  }
+  s.manager.collide(pairs, CollectPair);
+}
+
+double WallGap(const SimModel& model, SimData* data, int element) {
+  const CoilModel& cm = model.coils[data->active_coil];
+  const CoilPose& pose = data->coils[data->active_coil].pose;
+  const double radius = 0.5 * cm.spec.primary_diameter_m;
+  const WallModel& wall = *model.wall;
+  std::vector<int>& candidates = data->candidate_triangles;
+  candidates.clear();
+  const Vec3& p = pose.x_m[element];
+  const Vec3& q = pose.x_m[element + 1];
+  data->wall_query.CandidateTriangles(wall, p, q, radius + model.contact.alarm_distance_m,
+                                      model.contact.max_triangles_per_segment, &candidates);
+  // The nearest triangle decides, signed by its side (> 0 inside the lumen).
+  double nearest = std::numeric_limits<double>::infinity();
+  double gap = std::numeric_limits<double>::infinity();
+  for (int f : candidates) {
+    const Eigen::Vector3i& t = wall.mesh().triangles[f];
+    const auto& v = wall.mesh().vertices_m;
+    const SegmentTriangleClosest c = ClosestSegmentTriangle(p, q, v[t[0]], v[t[1]], v[t[2]]);
+    if (c.distance >= nearest) continue;
+    nearest = c.distance;
+    const double side = (c.on_segment - c.on_triangle).dot(wall.face_normals()[f]);
+    gap = (side <= 0.0 ? c.distance : -c.distance) - radius;
+  }
+  return gap;
+}
+
+void DetectCollisions(const SimModel& model, SimData* data) {
+  SimData& d = *data;
+  d.contacts.clear();
+  d.contact_overflow = 0;
+  if (!model.contact.enabled) return;
+  const CoilModel& cm = model.coils[d.active_coil];
+  const CoilData& coil = d.coils[d.active_coil];
+  const CoilPose& pose = coil.pose;             // free-motion configuration
+  const CoilPose& start = d.last_good.pose;     // start of the step
+  const double radius = 0.5 * cm.spec.primary_diameter_m;
+  const double alarm = model.contact.alarm_distance_m;
+  const int capacity = model.contact.max_contacts;
+  auto push = [&](const Contact& c) {
+    if (static_cast<int>(d.contacts.size()) < capacity) {
+      d.contacts.push_back(c);
+      return;
+    }
+    // Full: keep the deepest.
+    ++d.contact_overflow;
+    auto worst = std::max_element(d.contacts.begin(), d.contacts.end(),
+                                  [](const Contact& a, const Contact& b) { return a.gap_m < b.gap_m; });
+    if (c.gap_m < worst->gap_m) *worst = c;
+  };
+  auto segment_free = [&](int k) { return !(coil.held[k] && coil.held[k + 1]); };
+
+  // Wall contacts: one per segment, at its closest approach. The closest
+  // points and the normal are taken at the start of the step, where the coil
+  // is inside the lumen (so the side is known even when the free motion
+  // crossed the wall), and the free-motion gap is that gap advanced by the
+  // free displacement of the contact point along the normal (linearised).
+  if (model.wall) {
+    const WallModel& wall = *model.wall;
+    const auto& v = wall.mesh().vertices_m;
+    int last_element = -2;
+    double last_xi = 0.0;
+    for (int k = 0; k < cm.element_count; ++k) {
+      if (!segment_free(k)) continue;
+      const Vec3& p0 = start.x_m[k];
+      const Vec3& q0 = start.x_m[k + 1];
+      const double moved = std::max((pose.x_m[k] - p0).norm(), (pose.x_m[k + 1] - q0).norm());
+      d.candidate_triangles.clear();
+      d.wall_query.CandidateTriangles(wall, p0, q0, radius + alarm + moved, model.contact.max_triangles_per_segment,
+                                      &d.candidate_triangles);
+      Contact best;
+      double best_start_gap = std::numeric_limits<double>::infinity();
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int f : d.candidate_triangles) {
+        const Eigen::Vector3i& t = wall.mesh().triangles[f];
+        const SegmentTriangleClosest c = ClosestSegmentTriangle(p0, q0, v[t[0]], v[t[1]], v[t[2]]);
+        if (c.distance >= nearest) continue;  // the nearest triangle decides
+        nearest = c.distance;
+        const Vec3& face_normal = wall.face_normals()[f];
+        const Vec3 offset = c.on_segment - c.on_triangle;
+        const bool inside = offset.dot(face_normal) <= 0.0;
+        best_start_gap = (inside ? c.distance : -c.distance) - radius;
+        best.kind = ContactKind::kWall;
+        best.element = k;
+        best.xi = c.s;
+        best.triangle = f;
+        // Towards the lumen: from the wall point to the axis when inside, back otherwise.
+        best.normal = c.distance > 1e-12 ? Vec3((inside ? 1.0 : -1.0) * offset / c.distance) : Vec3(-face_normal);
+      }
+      if (!std::isfinite(best_start_gap)) continue;
+      const Vec3 moved_point = PointOn(pose, k, best.xi) - PointOn(start, k, best.xi);
+      best.gap_m = best_start_gap + best.normal.dot(moved_point);
+      if (best.gap_m > alarm) continue;
+      best.slip_m = moved_point;
+      CompleteFrame(&best);
+      // Two adjacent segments touching the wall near their shared node would
+      // give two nearly identical constraints (W close to singular, slow
+      // Gauss-Seidel): keep the deeper one.
+      if (last_element == k - 1 && last_xi > 0.75 && best.xi < 0.25 && !d.contacts.empty() &&
+          d.contacts.back().kind == ContactKind::kWall && d.contacts.back().element == k - 1) {
+        if (best.gap_m < d.contacts.back().gap_m) d.contacts.back() = best;
+        last_element = k;
+        last_xi = best.xi;
+        continue;
+      }
+      push(best);
+      last_element = k;
+      last_xi = best.xi;
+    }
+  }
+
+  // Coil-coil contacts: the active coil's free segments against each other
+  // (not adjacent) and against detached coils, found on the start-of-step
+  // configuration with capsules grown by the segment's free displacement.
+  const int n_active = cm.element_count;
+  for (int k = 0; k < n_active; ++k) {
+    const double moved = std::max((pose.x_m[k] - start.x_m[k]).norm(), (pose.x_m[k + 1] - start.x_m[k + 1]).norm());
+    d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], radius + 0.5 * alarm + moved, segment_free(k));
+  }
+  d.pairs.clear();
+  d.broadphase.OverlappingPairs(&d.pairs);
+  for (const auto& [i, j] : d.pairs) {
+    const bool i_active = i < n_active;
+    const bool j_active = j < n_active;
+    if (!i_active && !j_active) continue;  // two detached segments
+    if (i_active && j_active && std::abs(i - j) < 2) continue;  // neighbours share a node
+    Contact c;
+    int k = i, other = j;
+    if (!i_active) std::swap(k, other);
+    Vec3 op, oq, op0, oq0;
+    int other_coil = -1, other_element = other;
+    if (other < n_active) {
+      op = pose.x_m[other];
+      oq = pose.x_m[other + 1];
+      op0 = start.x_m[other];
+      oq0 = start.x_m[other + 1];
+      c.kind = ContactKind::kSelf;
+    } else {
+      const auto& ref = d.obstacle_segments[other - n_active];
+      other_coil = ref.first;
+      other_element = ref.second;
+      const CoilPose& obstacle = d.coils[other_coil].pose;
+      op = op0 = obstacle.x_m[other_element];
+      oq = oq0 = obstacle.x_m[other_element + 1];
+      c.kind = ContactKind::kObstacle;
+    }
+    const Vec3& p0 = start.x_m[k];
+    const Vec3& q0 = start.x_m[k + 1];
+    const SegmentSegmentClosest ss = ClosestSegmentSegment(p0, q0, op0, oq0);
+    if (ss.distance > 1e-12) {
+      c.normal = (ss.p1 - ss.p2) / ss.distance;
+    } else {
+      const Vec3 cross = (q0 - p0).cross(oq0 - op0);
+      c.normal = cross.norm() > 0.0 ? cross.normalized() : Vec3::UnitZ();
+    }
+    const Vec3 other_now = (1.0 - ss.t) * op + ss.t * oq;
+    const Vec3 other_start = (1.0 - ss.t) * op0 + ss.t * oq0;
+    const Vec3 relative = (PointOn(pose, k, ss.s) - PointOn(start, k, ss.s)) - (other_now - other_start);
+    const double gap = ss.distance - 2.0 * radius + c.normal.dot(relative);  // one primary diameter per sequence
+    if (gap > alarm) continue;
+    c.element = k;
+    c.xi = ss.s;
+    c.other_element = other_element;
+    c.other_xi = ss.t;
+    c.other_coil = other_coil;
+    c.gap_m = gap;
+    c.slip_m = relative;
+    CompleteFrame(&c);
+    // Neighbouring segment pairs touching at one spot (near shared nodes)
+    // are one contact: keep the deeper.
+    bool merged = false;
+    const double near = 0.5 * cm.rest_length_m[k];
+    const Vec3 here = PointOn(start, k, c.xi);
+    for (Contact& e : d.contacts) {
+      if (e.kind != c.kind || e.other_coil != c.other_coil || std::abs(e.element - c.element) > 1 ||
+          std::abs(e.other_element - c.other_element) > 1) {
+        continue;
+      }
+      if ((PointOn(start, e.element, e.xi) - here).norm() < near) {
+        if (c.gap_m < e.gap_m) e = c;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged) push(c);
+  }
+}
+
+}  // namespace coilsim::physics

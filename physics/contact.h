@@ -1,0 +1,44 @@
+#pragma once
+// Contacts found by collision detection and the parameters of the contact
+// stages (paper section 3).
+#include <cstdint>
+
+#include "physics/contact_solver.h"
+#include "physics/rotation.h"
+
+namespace coilsim::physics {
+
+enum class ContactKind : uint8_t {
+  kWall,      // active coil against the vessel wall
+  kSelf,      // two non-adjacent segments of the active coil
+  kObstacle,  // active coil against a detached coil (held fixed)
+};
+
+struct Contact {
+  ContactKind kind = ContactKind::kWall;
+  int element = 0;          // segment of the active coil (nodes element, element + 1)
+  double xi = 0.0;          // 1, position of the contact point along it (linear shape functions)
+  int other_element = -1;   // kSelf: segment of the active coil; kObstacle: segment of `other_coil`
+  double other_xi = 0.0;    // 1, position along the other segment
+  int other_coil = -1;      // kObstacle: index of the detached coil
+  int triangle = -1;        // kWall: closest wall triangle
+  Vec3 normal = Vec3::UnitZ();    // 1, unit: a positive normal force moves `element` along it
+  Vec3 tangent1 = Vec3::UnitX();  // 1, unit, completes the frame H = [n t s]
+  Vec3 tangent2 = Vec3::UnitY();  // 1
+  double gap_m = 0.0;       // m, surface gap at the free-motion configuration (< 0: overlap)
+  Vec3 slip_m = Vec3::Zero();  // m, relative displacement of the contact points during the free motion
+};
+
+struct ContactParams {
+  bool enabled = true;
+  double alarm_distance_m = 50e-6;  // m, surfaces closer than this become contacts
+  double wall_friction = 0.3;       // 1, Coulomb mu against the wall
+  double self_friction = 0.2;       // 1, Coulomb mu between coil segments
+  int max_contacts = 600;           // 1, storage is sized for this many (the closest are kept)
+  int max_triangles_per_segment = 16;  // 1, wall candidates examined per segment
+  // Gauss-Seidel stopping test in scaled units (lengths in wire diameters):
+  // 1e-6 d is 0.25 nm for a 10 coil; warm-started from the last step.
+  ContactSolverParams solver{1e-6, 500};
+};
+
+}  // namespace coilsim::physics

@@ -1,0 +1,197 @@
+#include "physics/contact_response.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "physics/collision.h"
+#include "physics/geometry.h"
+
+namespace coilsim::physics {
+namespace {
+
+struct NodeWeight {
+  int node;
+  double weight;
+};
+
+// The nodes a contact's relative displacement depends on (up to 4).
+int NodesOf(const Contact& c, NodeWeight out[4]) {
+  int n = 0;
+  out[n++] = {c.element, 1.0 - c.xi};
+  out[n++] = {c.element + 1, c.xi};
+  if (c.kind == ContactKind::kSelf) {
+    out[n++] = {c.other_element, -(1.0 - c.other_xi)};
+    out[n++] = {c.other_element + 1, -c.other_xi};
+  }
+  return n;
+}
+
+Mat3 FrameRows(const Contact& c) {
+  Mat3 f;
+  f.row(0) = c.normal.transpose();
+  f.row(1) = c.tangent1.transpose();
+  f.row(2) = c.tangent2.transpose();
+  return f;
+}
+
+Vec3 ContactPoint(const CoilPose& pose, const Contact& c) {
+  return (1.0 - c.xi) * pose.x_m[c.element] + c.xi * pose.x_m[c.element + 1];
+}
+
+}  // namespace
+
+void ContactResponse(const SimModel& model, SimData* data) {
+  SimData& d = *data;
+  ContactStepStats& stats = d.contact_stats;
+  stats = ContactStepStats{};
+  const int m = static_cast<int>(d.contacts.size());
+  stats.count = m;
+  if (m == 0) {
+    d.previous_contacts.clear();
+    d.previous_forces_n.clear();
+    return;
+  }
+  const CoilModel& cm = model.coils[d.active_coil];
+  CoilData& coil = d.coils[d.active_coil];
+  const int dofs = 6 * cm.node_count;
+  const double h = model.time_step_s;
+
+  // X_beta = C H_beta^T, three columns per contact.
+  auto x = d.compliance_columns.topLeftCorner(dofs, 3 * m);
+  x.setZero();
+  NodeWeight nodes[4];
+  for (int a = 0; a < m; ++a) {
+    const Contact& c = d.contacts[a];
+    if (c.kind == ContactKind::kWall) ++stats.wall;
+    if (c.kind == ContactKind::kSelf) ++stats.self;
+    if (c.kind == ContactKind::kObstacle) ++stats.obstacle;
+    const Mat3 frame_t = FrameRows(c).transpose();  // columns n, t, s
+    const int count = NodesOf(c, nodes);
+    for (int k = 0; k < count; ++k) {
+      if (coil.held[nodes[k].node]) continue;
+      x.block<3, 3>(6 * nodes[k].node, 3 * a) += nodes[k].weight * frame_t;
+    }
+  }
+  d.system.SolveColumns(x);
+
+  // W = H X (+ wall), q, mu.
+  auto w = d.contact_w.topLeftCorner(3 * m, 3 * m);
+  auto q = d.contact_q.head(3 * m);
+  auto mu = d.contact_mu.head(m);
+  const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
+  for (int a = 0; a < m; ++a) {
+    const Contact& ca = d.contacts[a];
+    const Mat3 fa = FrameRows(ca);
+    const int count = NodesOf(ca, nodes);
+    for (int b = 0; b < m; ++b) {
+      Mat3 block = Mat3::Zero();
+      for (int k = 0; k < count; ++k) {
+        block += nodes[k].weight * fa * x.block<3, 3>(6 * nodes[k].node, 3 * b);
+      }
+      w.block<3, 3>(3 * a, 3 * b) = block;
+    }
+    if (wall != nullptr && ca.kind == ContactKind::kWall) {
+      const Vec3 pa = ContactPoint(coil.pose, ca);
+      for (int b = 0; b < m; ++b) {
+        const Contact& cb = d.contacts[b];
+        if (cb.kind != ContactKind::kWall) continue;
+        const double dist2 = (pa - ContactPoint(coil.pose, cb)).squaredNorm();
+        const double s2 = wall->falloff_m * wall->falloff_m;
+        const double g = std::exp(-0.5 * dist2 / s2) / (M_PI * wall->falloff_m);
+        w.block<3, 3>(3 * a, 3 * b) += (g / wall->elasticity_pa) * fa * FrameRows(cb).transpose();
+      }
+    }
+    q.segment<3>(3 * a) = Vec3(ca.gap_m, ca.tangent1.dot(ca.slip_m), ca.tangent2.dot(ca.slip_m));
+    mu[a] = ca.kind == ContactKind::kWall ? model.contact.wall_friction : model.contact.self_friction;
+  }
+
+  // Scaled units: lengths by d, forces by d / mean(diag W).
+  const double length_scale = cm.spec.primary_diameter_m;
+  const double compliance_scale = w.diagonal().mean();
+  const double force_scale = length_scale / compliance_scale;
+  w /= compliance_scale;
+  q /= length_scale;
+  auto r = d.contact_r.head(3 * m);
+  auto u = d.contact_u.head(3 * m);
+  // Warm start: the force of the same contact in the last step, projected
+  // on this step's frame.
+  r.setZero();
+  for (int a = 0; a < m; ++a) {
+    const Contact& ca = d.contacts[a];
+    for (size_t p = 0; p < d.previous_contacts.size(); ++p) {
+      const Contact& cp = d.previous_contacts[p];
+      if (cp.kind != ca.kind || cp.element != ca.element || cp.other_element != ca.other_element ||
+          cp.other_coil != ca.other_coil) {
+        continue;
+      }
+      r.segment<3>(3 * a) = FrameRows(ca) * d.previous_forces_n[p] / force_scale;
+      r[3 * a] = std::max(r[3 * a], 0.0);
+      r.segment<3>(3 * a) = ProjectOntoCone(r.segment<3>(3 * a), mu[a]);
+      break;
+    }
+  }
+  const ContactSolverStats solve = SolveContacts(w, q, mu, model.contact.solver, r, u);
+  stats.iterations = solve.iterations;
+  stats.residual = solve.residual;
+  stats.solver_status = solve.status;
+  stats.sticking = solve.sticking;
+  stats.sliding = solve.sliding;
+  r *= force_scale;
+  w *= compliance_scale;  // back to m/N for the indentation below
+  q *= length_scale;
+  d.previous_contacts.assign(d.contacts.begin(), d.contacts.end());  // within capacity: no allocation
+  d.previous_forces_n.resize(m);
+  for (int a = 0; a < m; ++a) d.previous_forces_n[a] = FrameRows(d.contacts[a]).transpose() * r.segment<3>(3 * a);
+
+  // Correction dq_c = X f.
+  auto correction = d.correction.head(dofs);
+  correction.noalias() = x * r;
+  ApplyIncrement(d.correction, 1.0, &coil.pose);
+  for (int i = 0; i < cm.node_count; ++i) {
+    coil.v_m_per_s[i] += correction.segment<3>(6 * i) / h;
+    coil.w_rad_per_s[i] += correction.segment<3>(6 * i + 3) / h;
+  }
+  // The wall's own indentation at each wall contact: (W_wall f)_n.
+  if (wall != nullptr) {
+    for (int a = 0; a < m; ++a) {
+      const Contact& ca = d.contacts[a];
+      double indentation = 0.0;
+      if (ca.kind == ContactKind::kWall) {
+        const Vec3 pa = ContactPoint(coil.pose, ca);
+        for (int b = 0; b < m; ++b) {
+          const Contact& cb = d.contacts[b];
+          if (cb.kind != ContactKind::kWall) continue;
+          const double dist2 = (pa - ContactPoint(coil.pose, cb)).squaredNorm();
+          const double g = std::exp(-0.5 * dist2 / (wall->falloff_m * wall->falloff_m)) / (M_PI * wall->falloff_m);
+          indentation += g / wall->elasticity_pa * ca.normal.dot(FrameRows(cb).transpose() * r.segment<3>(3 * b));
+        }
+      }
+      d.contact_indentation[a] = indentation;
+      stats.max_wall_indentation_m = std::max(stats.max_wall_indentation_m, indentation);
+    }
+  }
+}
+
+void MeasurePenetration(const SimModel& model, SimData* data) {
+  SimData& d = *data;
+  ContactStepStats& stats = d.contact_stats;
+  const CoilModel& cm = model.coils[d.active_coil];
+  const CoilPose& pose = d.coils[d.active_coil].pose;
+  const double radius = 0.5 * cm.spec.primary_diameter_m;
+  for (size_t a = 0; a < d.contacts.size(); ++a) {
+    const Contact& c = d.contacts[a];
+    if (c.kind == ContactKind::kWall) {
+      const double gap = WallGap(model, data, c.element) + d.contact_indentation[a];
+      stats.max_wall_penetration_m = std::max(stats.max_wall_penetration_m, -gap);
+    } else {
+      const CoilPose& other = c.kind == ContactKind::kSelf ? pose : d.coils[c.other_coil].pose;
+      const SegmentSegmentClosest ss = ClosestSegmentSegment(pose.x_m[c.element], pose.x_m[c.element + 1],
+                                                             other.x_m[c.other_element], other.x_m[c.other_element + 1]);
+      stats.max_self_penetration_m = std::max(stats.max_self_penetration_m, 2.0 * radius - ss.distance);
+    }
+  }
+  stats.max_wall_penetration_m = std::max(stats.max_wall_penetration_m, 0.0);
+  stats.max_self_penetration_m = std::max(stats.max_self_penetration_m, 0.0);
+}
+
+}  // namespace coilsim::physics

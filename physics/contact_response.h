@@ -1,0 +1,35 @@
+#pragma once
+// Contact response and correction (paper section 3.2, eqs. 2-5).
+//
+// For each contact alpha, H_alpha maps the step's generalised increment dq
+// to the relative displacement of its points in its frame [n t s]; with the
+// linear shape functions of the element the contact point moves by
+// (1 - xi) dx_a + xi dx_b (minus the same for the other segment of a
+// self-contact). The coil's compliance in contact space (eq. 4) is
+//   W_coil(alpha, beta) = H_alpha C H_beta^T,  C = (M/h^2 + D/h + K)^-1,
+// the inverse of the very matrix the free motion factorised (held nodes have
+// zero compliance); X_beta = C H_beta^T is one block-tridiagonal solve per
+// contact, O(N), and W follows in O(1) per block. The wall adds (eq. 5)
+//   W_wall(alpha, beta) = g(d_alpha_beta) / e  F_alpha F_beta^T
+// between wall contacts (physics/wall.h). The free displacement is q_alpha =
+// (gap, slip_t, slip_s) from the free motion. The Signorini-Coulomb problem is
+// solved by block Gauss-Seidel (physics/contact_solver.h) in scaled units
+// (lengths by d, forces by d / mean diag W, so its residual is meaningful),
+// and the correction dq_c = sum_beta X_beta f_beta is applied to positions
+// and velocities.
+//
+// Departures: the contact normal and points are frozen at the free-motion
+// configuration (one linearisation, as in the paper); W is dense, so the
+// Gauss-Seidel sweep costs O(m^2) rather than BeamAdapter's O(N + m).
+#include "physics/sim.h"
+
+namespace coilsim::physics {
+
+void ContactResponse(const SimModel& model, SimData* data);
+
+// After the correction: penetrations measured on the geometry again (wall:
+// overlap with the wall displaced by its own indentation; self: overlap of
+// the two capsules). Fills data->contact_stats' max_*_penetration_m.
+void MeasurePenetration(const SimModel& model, SimData* data);
+
+}  // namespace coilsim::physics

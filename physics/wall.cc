@@ -1,0 +1,103 @@
+#include "physics/wall.h"
+
+#include <cmath>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
+namespace coilsim::physics {
+
+struct WallModel::Fcl {
+  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh;
+  std::unique_ptr<fcl::CollisionObjectd> object;
+};
+
+WallModel::~WallModel() = default;
+
+std::shared_ptr<const WallModel> WallModel::Build(const WallMesh& mesh, const WallCompliance& compliance,
+                                                  std::string* error) {
+  if (mesh.triangles.empty() || mesh.vertices_m.size() < 3) {
+    *error = "the wall mesh has no triangles";
+    return nullptr;
+  }
+  if (!(compliance.elasticity_pa > 0.0) || !std::isfinite(compliance.elasticity_pa) ||
+      !(compliance.falloff_m > 0.0) || !std::isfinite(compliance.falloff_m)) {
+    *error = "the wall elasticity and fall-off must be positive";
+    return nullptr;
+  }
+  const int nv = static_cast<int>(mesh.vertices_m.size());
+  for (const Vec3& v : mesh.vertices_m) {
+    if (!v.allFinite()) {
+      *error = "the wall mesh has a non-finite vertex";
+      return nullptr;
+    }
+  }
+  std::shared_ptr<WallModel> wall(new WallModel());
+  wall->mesh_ = mesh;
+  wall->compliance_ = compliance;
+  wall->normals_.reserve(mesh.triangles.size());
+  std::vector<fcl::Triangle> tris;
+  tris.reserve(mesh.triangles.size());
+  for (size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Eigen::Vector3i& t = mesh.triangles[f];
+    if (t.minCoeff() < 0 || t.maxCoeff() >= nv) {
+      *error = "wall triangle " + std::to_string(f) + " has a vertex index out of range";
+      return nullptr;
+    }
+    const Vec3 n = (mesh.vertices_m[t[1]] - mesh.vertices_m[t[0]]).cross(mesh.vertices_m[t[2]] - mesh.vertices_m[t[0]]);
+    if (!(n.norm() > 0.0)) {
+      *error = "wall triangle " + std::to_string(f) + " is degenerate (zero area)";
+      return nullptr;
+    }
+    wall->normals_.push_back(n.normalized());
+    tris.emplace_back(t[0], t[1], t[2]);
+  }
+  wall->fcl_ = std::make_unique<Fcl>();
+  auto& bvh = wall->fcl_->bvh;
+  bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  bvh->beginModel(static_cast<int>(tris.size()), nv);
+  bvh->addSubModel(mesh.vertices_m, tris);
+  bvh->endModel();
+  wall->fcl_->object = std::make_unique<fcl::CollisionObjectd>(bvh, fcl::Transform3d::Identity());
+  return wall;
+}
+
+struct WallQuery::Impl {
+  std::shared_ptr<fcl::Capsuled> capsule = std::make_shared<fcl::Capsuled>(1e-4, 1e-4);
+  fcl::CollisionObjectd object{capsule, fcl::Transform3d::Identity()};
+  fcl::CollisionResultd result;
+};
+
+WallQuery::WallQuery() : impl_(std::make_unique<Impl>()) {}
+WallQuery::~WallQuery() = default;
+WallQuery::WallQuery(WallQuery&&) noexcept = default;
+WallQuery& WallQuery::operator=(WallQuery&&) noexcept = default;
+
+void WallQuery::CandidateTriangles(const WallModel& wall, const Vec3& p, const Vec3& q, double radius_m,
+                                   int max_count, std::vector<int>* out) {
+  const Vec3 axis = q - p;
+  const double length = axis.norm();
+  if (!(length > 0.0)) return;
+  // FCL's capsule lies along its local z, centred at the origin.
+  impl_->capsule->radius = radius_m;
+  impl_->capsule->lz = length;
+  impl_->capsule->computeLocalAABB();
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+  pose.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), axis / length).toRotationMatrix();
+  pose.translation() = 0.5 * (p + q);
+  impl_->object.setTransform(pose);
+  impl_->object.computeAABB();
+  fcl::CollisionRequestd request(static_cast<size_t>(max_count), /*enable_contact=*/false);
+  impl_->result.clear();
+  // The mesh first: its contacts then carry the triangle index in b1.
+  fcl::collide(wall.fcl().object.get(), &impl_->object, request, impl_->result);
+  const int triangles = static_cast<int>(wall.mesh().triangles.size());
+  for (size_t i = 0; i < impl_->result.numContacts(); ++i) {
+    const int id = impl_->result.getContact(i).b1;
+    if (id >= 0 && id < triangles) out->push_back(id);
+  }
+}
+
+}  // namespace coilsim::physics

@@ -1,0 +1,78 @@
+#pragma once
+// The vessel wall as the simulation sees it: an immutable triangle mesh
+// (vertices in m, triangles counter-clockwise seen from outside the lumen, so
+// face normals point out of the lumen) with an FCL bounding-volume hierarchy
+// (OBBRSS) built once per case, and the wall's compliance parameters (paper
+// eq. 5). Queries return candidate triangles near a segment; the exact
+// distance is computed by physics/geometry.h.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "physics/rotation.h"
+
+namespace coilsim::physics {
+
+struct WallMesh {
+  std::vector<Vec3> vertices_m;            // m, in W
+  std::vector<Eigen::Vector3i> triangles;  // vertex indices, CCW seen from outside the lumen
+};
+
+// Compliant wall (paper eq. 5): W_wall(a, b) = g(d_ab) / e H_a^T H_b with
+// g(d) = exp(-d^2 / (2 sigma^2)) / (pi sigma): a load spread over a patch of
+// radius sigma on an elastic half-space of modulus e (Boussinesq) has a
+// compliance of about 1 / (pi e sigma). d is the straight distance between the
+// contact points, which approximates the distance along the smooth wall for
+// d << the wall's radius of curvature (where g matters).
+struct WallCompliance {
+  double elasticity_pa = 1e7;  // Pa, e
+  double falloff_m = 0.5e-3;   // m, sigma
+};
+
+class WallModel {
+ public:
+  // Validates the mesh (indices in range, finite vertices, no degenerate
+  // triangle) and builds the BVH; false with a message when it is unusable.
+  static std::shared_ptr<const WallModel> Build(const WallMesh& mesh, const WallCompliance& compliance,
+                                                std::string* error);
+  ~WallModel();
+  WallModel(const WallModel&) = delete;
+  WallModel& operator=(const WallModel&) = delete;
+
+  const WallMesh& mesh() const { return mesh_; }
+  const std::vector<Vec3>& face_normals() const { return normals_; }
+  const WallCompliance& compliance() const { return compliance_; }
+
+  struct Fcl;
+  const Fcl& fcl() const { return *fcl_; }
+
+ private:
+  WallModel() = default;
+  WallMesh mesh_;
+  std::vector<Vec3> normals_;
+  WallCompliance compliance_;
+  std::unique_ptr<Fcl> fcl_;
+};
+
+// Reusable query state (an FCL capsule and its result buffers), so that the
+// per-step queries do not allocate once warmed up.
+class WallQuery {
+ public:
+  WallQuery();
+  ~WallQuery();
+  WallQuery(WallQuery&&) noexcept;
+  WallQuery& operator=(WallQuery&&) noexcept;
+
+  // Indices of the triangles of `wall` that come within `radius_m` of the
+  // segment (p, q), appended to `out`, at most `max_count`.
+  void CandidateTriangles(const WallModel& wall, const Vec3& p, const Vec3& q, double radius_m, int max_count,
+                          std::vector<int>* out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace coilsim::physics
