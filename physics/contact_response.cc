@@ -38,6 +38,12 @@ Vec3 ContactPoint(const CoilPose& pose, const Contact& c) {
   return (1.0 - c.xi) * pose.x_m[c.element] + c.xi * pose.x_m[c.element + 1];
 }
 
+// The wall's compliance kernel g(d) / e (m/N) between two wall contact points (eq. 5).
+double WallKernel(const WallCompliance& wall, const Vec3& a, const Vec3& b) {
+  const double s = wall.falloff_m;
+  return std::exp(-0.5 * (a - b).squaredNorm() / (s * s)) / (M_PI * s * wall.elasticity_pa);
+}
+
 }  // namespace
 
 void ContactResponse(const SimModel& model, SimData* data) {
@@ -95,10 +101,7 @@ void ContactResponse(const SimModel& model, SimData* data) {
       for (int b = 0; b < m; ++b) {
         const Contact& cb = d.contacts[b];
         if (cb.kind != ContactKind::kWall) continue;
-        const double dist2 = (pa - ContactPoint(coil.pose, cb)).squaredNorm();
-        const double s2 = wall->falloff_m * wall->falloff_m;
-        const double g = std::exp(-0.5 * dist2 / s2) / (M_PI * wall->falloff_m);
-        w.block<3, 3>(3 * a, 3 * b) += (g / wall->elasticity_pa) * fa * FrameRows(cb).transpose();
+        w.block<3, 3>(3 * a, 3 * b) += WallKernel(*wall, pa, ContactPoint(coil.pose, cb)) * fa * FrameRows(cb).transpose();
       }
     }
     q.segment<3>(3 * a) = Vec3(ca.gap_m, ca.tangent1.dot(ca.slip_m), ca.tangent2.dot(ca.slip_m));
@@ -161,9 +164,8 @@ void ContactResponse(const SimModel& model, SimData* data) {
         for (int b = 0; b < m; ++b) {
           const Contact& cb = d.contacts[b];
           if (cb.kind != ContactKind::kWall) continue;
-          const double dist2 = (pa - ContactPoint(coil.pose, cb)).squaredNorm();
-          const double g = std::exp(-0.5 * dist2 / (wall->falloff_m * wall->falloff_m)) / (M_PI * wall->falloff_m);
-          indentation += g / wall->elasticity_pa * ca.normal.dot(FrameRows(cb).transpose() * r.segment<3>(3 * b));
+          indentation += WallKernel(*wall, pa, ContactPoint(coil.pose, cb)) *
+                         ca.normal.dot(FrameRows(cb).transpose() * r.segment<3>(3 * b));
         }
       }
       d.contact_indentation[a] = indentation;
