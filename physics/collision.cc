@@ -124,7 +124,7 @@ double WallGap(const SimModel& model, SimData* data, int element) {
   return gap;
 }
 
-void DetectCollisions(const SimModel& model, SimData* data) {
+void DetectCollisions(const SimModel& model, const CoilPose& reference, SimData* data) {
   SimData& d = *data;
   d.contacts.clear();
   d.contact_overflow = 0;
@@ -132,7 +132,7 @@ void DetectCollisions(const SimModel& model, SimData* data) {
   const CoilModel& cm = model.coils[d.active_coil];
   const CoilData& coil = d.coils[d.active_coil];
   const CoilPose& pose = coil.pose;             // free-motion configuration
-  const CoilPose& start = d.last_good.pose;     // start of the step
+  const CoilPose& start = reference;            // normals and closest points taken here
   const double radius = 0.5 * cm.spec.primary_diameter_m;
   const double alarm = model.contact.alarm_distance_m;
   const int capacity = model.contact.max_contacts;
@@ -188,7 +188,8 @@ void DetectCollisions(const SimModel& model, SimData* data) {
       }
       if (!std::isfinite(best_start_gap)) continue;
       const Vec3 moved_point = PointOn(pose, k, best.xi) - PointOn(start, k, best.xi);
-      best.gap_m = best_start_gap + best.normal.dot(moved_point);
+      // The wall already pushed back by earlier passes of this step.
+      best.gap_m = best_start_gap + best.normal.dot(moved_point) + d.element_indentation_m[k];
       if (best.gap_m > alarm) continue;
       best.slip_m = moved_point;
       CompleteFrame(&best);

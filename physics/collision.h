@@ -17,6 +17,7 @@
 namespace coilsim::physics {
 
 struct SimModel;
+struct CoilPose;
 struct SimData;
 
 // Reusable broad-phase state for coil-coil pairs (allocated by LoadCoil).
@@ -39,8 +40,10 @@ class SegmentBroadphase {
   std::unique_ptr<Impl> impl_;
 };
 
-// Fills data->contacts from the active coil's free-motion pose.
-void DetectCollisions(const SimModel& model, SimData* data);
+// Fills data->contacts from the active coil's current pose, with normals and
+// closest points taken on `reference` (the start of the step for the main
+// pass; the current pose itself for a projection pass).
+void DetectCollisions(const SimModel& model, const CoilPose& reference, SimData* data);
 
 // Signed gap (m) between the surface of segment `element` of the active coil
 // and the wall near it (largest overlap among the candidate triangles); used

@@ -36,6 +36,12 @@ struct ContactParams {
   double self_friction = 0.2;       // 1, Coulomb mu between coil segments
   int max_contacts = 600;           // 1, storage is sized for this many (the closest are kept)
   int max_triangles_per_segment = 16;  // 1, wall candidates examined per segment
+  // After the correction the contacts are detected again on the corrected
+  // pose and, while some surface still overlaps by more than this, a
+  // frictionless normal correction with the same compliance is applied (at
+  // most `projection_passes` times). 0 passes is the paper's single solve.
+  double projection_tolerance_m = 1e-6;  // m
+  int projection_passes = 6;
   // Gauss-Seidel stopping test in scaled units (lengths in wire diameters):
   // 1e-6 d is 0.25 nm for a 10 coil; warm-started from the last step.
   ContactSolverParams solver{1e-6, 500};

@@ -46,15 +46,17 @@ double WallKernel(const WallCompliance& wall, const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-void ContactResponse(const SimModel& model, SimData* data) {
+void ContactResponse(const SimModel& model, SimData* data, bool frictionless) {
   SimData& d = *data;
   ContactStepStats& stats = d.contact_stats;
   stats = ContactStepStats{};
   const int m = static_cast<int>(d.contacts.size());
   stats.count = m;
   if (m == 0) {
-    d.previous_contacts.clear();
-    d.previous_forces_n.clear();
+    if (!frictionless) {
+      d.previous_contacts.clear();
+      d.previous_forces_n.clear();
+    }
     return;
   }
   const CoilModel& cm = model.coils[d.active_coil];
@@ -105,7 +107,7 @@ void ContactResponse(const SimModel& model, SimData* data) {
       }
     }
     q.segment<3>(3 * a) = Vec3(ca.gap_m, ca.tangent1.dot(ca.slip_m), ca.tangent2.dot(ca.slip_m));
-    mu[a] = ca.kind == ContactKind::kWall ? model.contact.wall_friction : model.contact.self_friction;
+    mu[a] = frictionless ? 0.0 : (ca.kind == ContactKind::kWall ? model.contact.wall_friction : model.contact.self_friction);
   }
 
   // Scaled units: lengths by d, forces by d / mean(diag W).
@@ -142,9 +144,11 @@ void ContactResponse(const SimModel& model, SimData* data) {
   r *= force_scale;
   w *= compliance_scale;  // back to m/N for the indentation below
   q *= length_scale;
-  d.previous_contacts.assign(d.contacts.begin(), d.contacts.end());  // within capacity: no allocation
-  d.previous_forces_n.resize(m);
-  for (int a = 0; a < m; ++a) d.previous_forces_n[a] = FrameRows(d.contacts[a]).transpose() * r.segment<3>(3 * a);
+  if (!frictionless) {  // the main solve's forces warm-start the next step
+    d.previous_contacts.assign(d.contacts.begin(), d.contacts.end());  // within capacity: no allocation
+    d.previous_forces_n.resize(m);
+    for (int a = 0; a < m; ++a) d.previous_forces_n[a] = FrameRows(d.contacts[a]).transpose() * r.segment<3>(3 * a);
+  }
 
   // Correction dq_c = X f.
   auto correction = d.correction.head(dofs);
@@ -169,7 +173,8 @@ void ContactResponse(const SimModel& model, SimData* data) {
         }
       }
       d.contact_indentation[a] = indentation;
-      stats.max_wall_indentation_m = std::max(stats.max_wall_indentation_m, indentation);
+      if (ca.kind == ContactKind::kWall) d.element_indentation_m[ca.element] += indentation;
+      stats.max_wall_indentation_m = std::max(stats.max_wall_indentation_m, d.element_indentation_m[ca.element]);
     }
   }
 }
@@ -183,7 +188,7 @@ void MeasurePenetration(const SimModel& model, SimData* data) {
   for (size_t a = 0; a < d.contacts.size(); ++a) {
     const Contact& c = d.contacts[a];
     if (c.kind == ContactKind::kWall) {
-      const double gap = WallGap(model, data, c.element) + d.contact_indentation[a];
+      const double gap = WallGap(model, data, c.element) + d.element_indentation_m[c.element];
       stats.max_wall_penetration_m = std::max(stats.max_wall_penetration_m, -gap);
     } else {
       const CoilPose& other = c.kind == ContactKind::kSelf ? pose : d.coils[c.other_coil].pose;

@@ -25,7 +25,9 @@
 
 namespace coilsim::physics {
 
-void ContactResponse(const SimModel& model, SimData* data);
+// `frictionless` solves the normal problem only (mu = 0): the projection
+// passes that remove what the single linearisation left of a penetration.
+void ContactResponse(const SimModel& model, SimData* data, bool frictionless = false);
 
 // After the correction: penetrations measured on the geometry again (wall:
 // overlap with the wall displaced by its own indentation; self: overlap of

@@ -108,6 +108,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.contact_mu.setZero(cap);
   d.correction.setZero(6 * n);
   d.contact_indentation.assign(cap, 0.0);
+  d.element_indentation_m.assign(cm.element_count, 0.0);
   d.previous_contacts.clear();
   d.previous_contacts.reserve(cap);
   d.previous_forces_n.clear();

@@ -69,6 +69,7 @@ struct ContactStepStats {
   double max_wall_indentation_m = 0.0;  // m, largest wall displacement (W_wall f)_n
   double max_wall_penetration_m = 0.0;  // m, after the correction (MeasurePenetration)
   double max_self_penetration_m = 0.0;  // m, after the correction
+  int projection_passes = 0;            // 1, frictionless passes applied after the main solve
 };
 
 struct SimCounters {
@@ -117,6 +118,7 @@ struct SimData {
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   std::vector<double> contact_indentation;
+  std::vector<double> element_indentation_m;  // m, wall indentation under each segment this step (all passes)
   std::vector<Contact> previous_contacts;       // last step's contacts, for the warm start
   std::vector<Vec3> previous_forces_n;          // N, their forces in W (on `element`)
 };

@@ -66,8 +66,26 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   StepStatus status = FreeMotion(model, data);
   d.contact_stats = ContactStepStats{};
   if (status == StepStatus::kOk && model.contact.enabled) {
-    DetectCollisions(model, data);
+    std::fill(d.element_indentation_m.begin(), d.element_indentation_m.end(), 0.0);
+    DetectCollisions(model, d.last_good.pose, data);
     ContactResponse(model, data);
+    const ContactStepStats main = d.contact_stats;
+    // Projection passes on what the linearised correction left over.
+    int passes = 0;
+    double worst = 0.0;
+    while (passes < model.contact.projection_passes) {
+      MeasurePenetration(model, data);
+      worst = std::max(d.contact_stats.max_wall_penetration_m, d.contact_stats.max_self_penetration_m);
+      if (worst <= model.contact.projection_tolerance_m) break;
+      DetectCollisions(model, coil.pose, data);
+      ContactResponse(model, data, /*frictionless=*/true);
+      ++passes;
+    }
+    // Report the main solve's statistics (stick / slip, iterations).
+    const int final_count = d.contact_stats.count;
+    d.contact_stats = main;
+    d.contact_stats.projection_passes = passes;
+    (void)final_count;
     if (d.contact_overflow > 0) ++d.counters.contact_overflows;
     if (d.contact_stats.count > 0 && d.contact_stats.solver_status != ContactSolverStatus::kConverged) {
       ++d.counters.contact_not_converged;
