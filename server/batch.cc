@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <sys/stat.h>
 
 #include "physics/contact_response.h"
 #include "physics/shape_compare.h"
 #include "physics/step.h"
+#include "segmentation/mesh_io.h"
 
 namespace coilsim::server {
 namespace {
@@ -131,6 +134,34 @@ json RunBatch(const Case& c, const BatchOptions& options) {
     result["status"] = "ok";
   }
   return result;
+}
+
+bool ExportFinalState(const Case& c, const json& result, const std::string& dir, std::string* error) {
+  ::mkdir(dir.c_str(), 0755);
+  const std::string coil_path = dir + "/coil.vtk";
+  std::ofstream out(coil_path);
+  if (!out || !result.contains("nodes_m")) {
+    *error = "cannot write " + coil_path;
+    return false;
+  }
+  const json& nodes = result["nodes_m"];
+  out << "# vtk DataFile Version 3.0\ncoilsim final coil (mm)\nASCII\nDATASET POLYDATA\nPOINTS " << nodes.size()
+      << " double\n";
+  for (const auto& x : nodes) out << 1e3 * x[0].get<double>() << " " << 1e3 * x[1].get<double>() << " " << 1e3 * x[2].get<double>() << "\n";
+  out << "LINES 1 " << nodes.size() + 1 << "\n" << nodes.size();
+  for (size_t i = 0; i < nodes.size(); ++i) out << " " << i;
+  out << "\n";
+  if (!out) {
+    *error = "writing " + coil_path + " failed";
+    return false;
+  }
+  if (c.wall_mesh.triangles.empty()) return true;
+  segmentation::TriMesh mesh;
+  mesh.vertices_m.resize(static_cast<Eigen::Index>(c.wall_mesh.vertices_m.size()), 3);
+  for (size_t i = 0; i < c.wall_mesh.vertices_m.size(); ++i) mesh.vertices_m.row(i) = c.wall_mesh.vertices_m[i].transpose();
+  mesh.triangles.resize(static_cast<Eigen::Index>(c.wall_mesh.triangles.size()), 3);
+  for (size_t f = 0; f < c.wall_mesh.triangles.size(); ++f) mesh.triangles.row(f) = c.wall_mesh.triangles[f].transpose();
+  return segmentation::WriteMesh(dir + "/wall.vtp", mesh, 1e-3, error);
 }
 
 }  // namespace coilsim::server

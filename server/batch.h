@@ -16,6 +16,10 @@ struct BatchOptions {
   std::vector<TimedCommand> gesture;
 };
 
+// Writes DIR/coil.vtk (the result's final nodes as a VTK legacy polyline, in
+// mm) and DIR/wall.vtp (the wall mesh, in mm) when the case has a wall.
+bool ExportFinalState(const Case& c, const nlohmann::json& result, const std::string& dir, std::string* error);
+
 // Runs the case; returns the result document (its "status" says whether the
 // run went well). Never throws on simulation trouble.
 nlohmann::json RunBatch(const Case& c, const BatchOptions& options);

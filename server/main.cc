@@ -25,7 +25,9 @@ void PrintUsage(FILE* out) {
                "  --result FILE      where to write the batch result (JSON)\n"
                "  --gesture FILE     timed commands (push, pull, stop, target, rotate, tip, pause,\n"
                "                     resume, reset, next-coil, detach); default: push the coil at the\n"
-               "                     case's push speed until fully deployed, then let it settle\n\n"
+               "                     case's push speed until fully deployed, then let it settle\n"
+               "  --export-dir DIR   also write DIR/coil.vtk (final coil, VTK polyline) and, with a\n"
+               "                     wall, DIR/wall.vtp, for ParaView\n\n"
                "Cases shipped with the sources: server/cases/*.json\n"
                "Live mode (the real-time DDS loop) is not built yet in this version.\n",
                coilsim::kVersion);
@@ -40,7 +42,7 @@ int Fail(const std::string& message) {
 
 int main(int argc, char** argv) {
   bool batch = false;
-  std::string case_path, result_path, gesture_path;
+  std::string case_path, result_path, gesture_path, export_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
       if (!value(&result_path)) return Fail("--result needs a file");
     } else if (arg == "--gesture") {
       if (!value(&gesture_path)) return Fail("--gesture needs a file");
+    } else if (arg == "--export-dir") {
+      if (!value(&export_dir)) return Fail("--export-dir needs a folder");
     } else {
       return Fail("unknown argument '" + arg + "' (see coilsim-server --help)");
     }
@@ -102,5 +106,9 @@ int main(int argc, char** argv) {
                result.contains("step_time_ms") ? result["step_time_ms"].value("median", 0.0) : 0.0,
                result.contains("step_time_ms") ? result["step_time_ms"].value("p99", 0.0) : 0.0);
   std::fprintf(stderr, "coilsim-server: result written to %s\n", result_path.c_str());
+  if (!export_dir.empty()) {
+    if (!coilsim::server::ExportFinalState(c, result, export_dir, &error)) return Fail(error);
+    std::fprintf(stderr, "coilsim-server: VTK files written to %s\n", export_dir.c_str());
+  }
   return status == "ok" ? 0 : 1;
 }

@@ -2,6 +2,8 @@
 
 #include <dirent.h>
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace coilsim::server {
@@ -170,6 +172,43 @@ TEST(Batch, SphereWallProducesContacts) {
   EXPECT_GT(r["contacts_max"].get<int>(), 0);
   EXPECT_TRUE(r["max_wall_penetration_m"].is_number());
   EXPECT_EQ(r["counters"]["recoveries"], 0);
+}
+
+// The tiny-model pipeline: a 30 mm helical coil (60 beams, loop 6 mm)
+// deployed at 10 mm/s into a closed 6 mm sphere. Every node ends inside the
+// sphere (radius 3 mm less the wire radius, plus what the compliant wall gave
+// way), surfaces never overlap by more than 5 um (2 % of d) after a step,
+// both stick and slip occur, every contact solve converges.
+TEST(Batch, DeploymentIntoASphereStaysInside) {
+  json j = FreeCase();
+  j["coils"][0]["length_mm"] = 30;
+  j["coils"][0]["elements"] = 60;
+  j["coils"][0]["rayleigh_stiffness_s"] = 1e-2;
+  j["wall"] = {{"kind", "sphere"}, {"inner_diameter_mm", 6}, {"elasticity_pa", 1e7}, {"falloff_mm", 0.5}};
+  j["catheter"] = {{"tip_mm", {0, 0, -1.5}}, {"direction", {0, 0, 1}}};
+  j["run"]["settle_time_s"] = 0.2;
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(j, ".", &c, &error)) << error;
+  const json r = RunBatch(c, BatchOptions{});
+  ASSERT_EQ(r["status"], "ok") << r["status"];
+  EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.03, 1e-12);
+  EXPECT_GT(r["contacts_max"].get<int>(), 5);
+  EXPECT_LT(r["max_wall_penetration_m"].get<double>(), 5e-6);
+  EXPECT_LT(r["max_self_penetration_m"].get<double>(), 5e-6);
+  EXPECT_GT(r["stick_contact_steps"].get<int64_t>(), 0);
+  EXPECT_GT(r["slip_contact_steps"].get<int64_t>(), 0);
+  EXPECT_EQ(r["counters"]["non_finite_states"], 0);
+  const double limit = 3e-3 - 0.127e-3 + r["max_wall_indentation_m"].get<double>() + 5e-6;
+  int outside = 0;
+  for (const auto& x : r["nodes_m"]) {
+    const double radius = std::sqrt(x[0].get<double>() * x[0].get<double>() + x[1].get<double>() * x[1].get<double>() +
+                                    x[2].get<double>() * x[2].get<double>());
+    // Nodes still in the catheter lie on its axis below the tip, outside the sac.
+    if (x[2].get<double>() < -1.5e-3 - 1e-9) continue;
+    if (radius > limit) ++outside;
+  }
+  EXPECT_EQ(outside, 0);
 }
 
 TEST(CaseFile, BadWallsAreRejected) {
