@@ -124,7 +124,7 @@ double WallGap(const SimModel& model, SimData* data, int element) {
   return gap;
 }
 
-void DetectCollisions(const SimModel& model, const CoilPose& reference, SimData* data) {
+void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data) {
   SimData& d = *data;
   d.contacts.clear();
   d.contact_overflow = 0;
@@ -190,7 +190,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, SimData*
       const Vec3 moved_point = PointOn(pose, k, best.xi) - PointOn(start, k, best.xi);
       // The wall already pushed back by earlier passes of this step.
       best.gap_m = best_start_gap + best.normal.dot(moved_point) + d.element_indentation_m[k];
-      if (best.gap_m > alarm) continue;
+      if (best.gap_m > max_gap_m) continue;
       best.slip_m = moved_point;
       CompleteFrame(&best);
       // Two adjacent segments touching the wall near their shared node would
@@ -257,7 +257,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, SimData*
     const Vec3 other_start = (1.0 - ss.t) * op0 + ss.t * oq0;
     const Vec3 relative = (PointOn(pose, k, ss.s) - PointOn(start, k, ss.s)) - (other_now - other_start);
     const double gap = ss.distance - 2.0 * radius + c.normal.dot(relative);  // one primary diameter per sequence
-    if (gap > alarm) continue;
+    if (gap > max_gap_m) continue;
     c.element = k;
     c.xi = ss.s;
     c.other_element = other_element;

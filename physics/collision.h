@@ -43,7 +43,9 @@ class SegmentBroadphase {
 // Fills data->contacts from the active coil's current pose, with normals and
 // closest points taken on `reference` (the start of the step for the main
 // pass; the current pose itself for a projection pass).
-void DetectCollisions(const SimModel& model, const CoilPose& reference, SimData* data);
+// Contacts whose free gap exceeds `max_gap_m` are not kept (the alarm
+// distance for the main pass; the overlap tolerance for a projection pass).
+void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data);
 
 // Signed gap (m) between the surface of segment `element` of the active coil
 // and the wall near it (largest overlap among the candidate triangles); used

@@ -43,8 +43,9 @@ struct ContactParams {
   double projection_tolerance_m = 1e-6;  // m
   int projection_passes = 6;
   // Gauss-Seidel stopping test in scaled units (lengths in wire diameters):
-  // 1e-6 d is 0.25 nm for a 10 coil; warm-started from the last step.
-  ContactSolverParams solver{1e-6, 500};
+  // 1e-4 d is 25 nm for a 10 coil, 200 times below the 5 um penetration
+  // budget; warm-started from the last step.
+  ContactSolverParams solver{1e-4, 500};
 };
 
 }  // namespace coilsim::physics

@@ -67,7 +67,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   d.contact_stats = ContactStepStats{};
   if (status == StepStatus::kOk && model.contact.enabled) {
     std::fill(d.element_indentation_m.begin(), d.element_indentation_m.end(), 0.0);
-    DetectCollisions(model, d.last_good.pose, data);
+    DetectCollisions(model, d.last_good.pose, model.contact.alarm_distance_m, data);
     ContactResponse(model, data);
     const ContactStepStats main = d.contact_stats;
     // Projection passes on what the linearised correction left over.
@@ -77,7 +77,8 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
       MeasurePenetration(model, data);
       worst = std::max(d.contact_stats.max_wall_penetration_m, d.contact_stats.max_self_penetration_m);
       if (worst <= model.contact.projection_tolerance_m) break;
-      DetectCollisions(model, coil.pose, data);
+      // Only what still overlaps takes part in a projection pass.
+      DetectCollisions(model, coil.pose, model.contact.projection_tolerance_m, data);
       ContactResponse(model, data, /*frictionless=*/true);
       ++passes;
     }

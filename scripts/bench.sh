@@ -5,4 +5,6 @@ build="${1:-build}"
 mkdir -p "$build/bench"
 "$build/bin/coilsim_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out="$build/bench/physics.json" --benchmark_out_format=json
-echo "bench: JSON in $build/bench/physics.json"
+echo "bench: contact steps in the sphere case (deploys the coil first: several minutes)"
+"$build/bin/coilsim_contact_bench" --benchmark_out="$build/bench/contacts.json" --benchmark_out_format=json
+echo "bench: JSON in $build/bench/physics.json and $build/bench/contacts.json"
