@@ -182,6 +182,11 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   cp.solver.tolerance = r.Number(contact, "tolerance", "case.contact", cp.solver.tolerance);
   const double max_iterations = r.Number(contact, "max_iterations", "case.contact", cp.solver.max_iterations);
   const double max_contacts = r.Number(contact, "max_contacts", "case.contact", cp.max_contacts);
+  const double passes = r.Number(contact, "projection_passes", "case.contact", cp.projection_passes);
+  if (r.ok() && !(passes >= 0 && passes <= 100 && passes == std::floor(passes))) {
+    r.Fail("case.contact.projection_passes must be a whole number from 0 to 100");
+  }
+  cp.projection_passes = static_cast<int>(passes);
   if (r.ok() && !(cp.alarm_distance_m > 0.0 && cp.wall_friction >= 0.0 && cp.self_friction >= 0.0 &&
                   cp.solver.tolerance > 0.0 && max_iterations >= 1 && max_iterations <= 1e6 && max_contacts >= 1 &&
                   max_contacts <= 5000)) {
