@@ -98,6 +98,43 @@ void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs
   s.manager.collide(pairs, CollectPair);
 }
 
+namespace {
+
+// The segment's nearest wall point among the candidate triangles: the
+// nearest triangle decides, its face normal tells the side.
+struct WallProximity {
+  bool found = false;
+  double gap_m = 0.0;  // m, signed surface gap (> 0 inside the lumen, not touching)
+  double xi = 0.0;     // 1, where along the segment
+  int triangle = -1;
+  Vec3 normal = Vec3::UnitZ();  // 1, towards the lumen at the segment's point
+};
+
+WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
+                          double radius) {
+  WallProximity out;
+  double nearest = std::numeric_limits<double>::infinity();
+  const auto& v = wall.mesh().vertices_m;
+  for (int f : candidates) {
+    const Eigen::Vector3i& t = wall.mesh().triangles[f];
+    const SegmentTriangleClosest c = ClosestSegmentTriangle(p, q, v[t[0]], v[t[1]], v[t[2]]);
+    if (c.distance >= nearest) continue;
+    nearest = c.distance;
+    const Vec3& face_normal = wall.face_normals()[f];
+    const Vec3 offset = c.on_segment - c.on_triangle;
+    const bool inside = offset.dot(face_normal) <= 0.0;
+    out.found = true;
+    out.gap_m = (inside ? c.distance : -c.distance) - radius;
+    out.xi = c.s;
+    out.triangle = f;
+    // From the wall point to the axis when inside, back otherwise.
+    out.normal = c.distance > 1e-12 ? Vec3((inside ? 1.0 : -1.0) * offset / c.distance) : Vec3(-face_normal);
+  }
+  return out;
+}
+
+}  // namespace
+
 double WallGap(const SimModel& model, SimData* data, int element) {
   const CoilModel& cm = model.coils[data->active_coil];
   const CoilPose& pose = data->coils[data->active_coil].pose;
@@ -109,19 +146,8 @@ double WallGap(const SimModel& model, SimData* data, int element) {
   const Vec3& q = pose.x_m[element + 1];
   data->wall_query.CandidateTriangles(wall, p, q, radius + model.contact.alarm_distance_m,
                                       model.contact.max_triangles_per_segment, &candidates);
-  // The nearest triangle decides, signed by its side (> 0 inside the lumen).
-  double nearest = std::numeric_limits<double>::infinity();
-  double gap = std::numeric_limits<double>::infinity();
-  for (int f : candidates) {
-    const Eigen::Vector3i& t = wall.mesh().triangles[f];
-    const auto& v = wall.mesh().vertices_m;
-    const SegmentTriangleClosest c = ClosestSegmentTriangle(p, q, v[t[0]], v[t[1]], v[t[2]]);
-    if (c.distance >= nearest) continue;
-    nearest = c.distance;
-    const double side = (c.on_segment - c.on_triangle).dot(wall.face_normals()[f]);
-    gap = (side <= 0.0 ? c.distance : -c.distance) - radius;
-  }
-  return gap;
+  const WallProximity near = NearestWall(wall, candidates, p, q, radius);
+  return near.found ? near.gap_m : std::numeric_limits<double>::infinity();
 }
 
 void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data) {
@@ -156,7 +182,6 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   // free displacement of the contact point along the normal (linearised).
   if (model.wall) {
     const WallModel& wall = *model.wall;
-    const auto& v = wall.mesh().vertices_m;
     int last_element = -2;
     double last_xi = 0.0;
     for (int k = 0; k < cm.element_count; ++k) {
@@ -167,29 +192,17 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       d.candidate_triangles.clear();
       d.wall_query.CandidateTriangles(wall, p0, q0, radius + alarm + moved, model.contact.max_triangles_per_segment,
                                       &d.candidate_triangles);
+      const WallProximity near = NearestWall(wall, d.candidate_triangles, p0, q0, radius);
+      if (!near.found) continue;
       Contact best;
-      double best_start_gap = std::numeric_limits<double>::infinity();
-      double nearest = std::numeric_limits<double>::infinity();
-      for (int f : d.candidate_triangles) {
-        const Eigen::Vector3i& t = wall.mesh().triangles[f];
-        const SegmentTriangleClosest c = ClosestSegmentTriangle(p0, q0, v[t[0]], v[t[1]], v[t[2]]);
-        if (c.distance >= nearest) continue;  // the nearest triangle decides
-        nearest = c.distance;
-        const Vec3& face_normal = wall.face_normals()[f];
-        const Vec3 offset = c.on_segment - c.on_triangle;
-        const bool inside = offset.dot(face_normal) <= 0.0;
-        best_start_gap = (inside ? c.distance : -c.distance) - radius;
-        best.kind = ContactKind::kWall;
-        best.element = k;
-        best.xi = c.s;
-        best.triangle = f;
-        // Towards the lumen: from the wall point to the axis when inside, back otherwise.
-        best.normal = c.distance > 1e-12 ? Vec3((inside ? 1.0 : -1.0) * offset / c.distance) : Vec3(-face_normal);
-      }
-      if (!std::isfinite(best_start_gap)) continue;
+      best.kind = ContactKind::kWall;
+      best.element = k;
+      best.xi = near.xi;
+      best.triangle = near.triangle;
+      best.normal = near.normal;
       const Vec3 moved_point = PointOn(pose, k, best.xi) - PointOn(start, k, best.xi);
       // The wall already pushed back by earlier passes of this step.
-      best.gap_m = best_start_gap + best.normal.dot(moved_point) + d.element_indentation_m[k];
+      best.gap_m = near.gap_m + best.normal.dot(moved_point) + d.element_indentation_m[k];
       if (best.gap_m > max_gap_m) continue;
       best.slip_m = moved_point;
       CompleteFrame(&best);

@@ -83,10 +83,8 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
       ++passes;
     }
     // Report the main solve's statistics (stick / slip, iterations).
-    const int final_count = d.contact_stats.count;
     d.contact_stats = main;
     d.contact_stats.projection_passes = passes;
-    (void)final_count;
     if (d.contact_overflow > 0) ++d.counters.contact_overflows;
     if (d.contact_stats.count > 0 && d.contact_stats.solver_status != ContactSolverStatus::kConverged) {
       ++d.counters.contact_not_converged;
