@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include "command_builder.h"
 #include "common_options.h"
@@ -29,6 +31,9 @@ std::vector<OptionSpec> SendOptionSpecs() {
   std::vector<OptionSpec> specs = {
       {"timeout", "S", "seconds to wait for a server and its answer (default 3)"},
       {"json", "", "print the answer as one JSON object"},
+      {"as", "ROLE", "operator (default), instructor, or none: ask for this role first (not for request-control,\n"
+                     "                       release-control)"},
+      {"hold", "S", "keep the command in force for S seconds, resending it every 0.5 s, then exit"},
   };
   for (auto& spec : SendKindOptionSpecs()) specs.push_back(spec);
   for (auto& spec : CommonOptionSpecs()) specs.push_back(spec);
@@ -64,7 +69,24 @@ bool WaitMatched(const dds::MatchCounter& counter, Clock::time_point deadline) {
   return counter.WaitFor(1, std::max(left, std::chrono::milliseconds(0)));
 }
 
-int Exchange(const CommonOptions& common, const msg::Command& command, double timeout_s, bool json) {
+// Writes `command` and waits for the server's answer to it.
+std::optional<msg::Event> SendAndWait(CommandWriter* writer, SampleQueue<msg::Event>* events, const msg::Command& command,
+                                      Clock::time_point deadline) {
+  if (!writer->Write(command)) return std::nullopt;
+  while (const auto event = events->PopUntil(deadline)) {
+    if (event->client_id() == command.client_id() && event->sequence_number() == command.sequence_number()) {
+      return event;
+    }
+  }
+  return std::nullopt;
+}
+
+// `as_role`: 0 sends the command alone; 1 (operator) or 2 (instructor) first
+// asks for that role. `hold_s` > 0 keeps the command in force for that long
+// by resending it every 0.5 s (the server's silence deadman stops a coil
+// whose controller goes quiet; when this process ends, its liveliness does).
+int Exchange(const CommonOptions& common, const msg::Command& command, double timeout_s, bool json, int as_role,
+             double hold_s) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(timeout_s));
   const std::unique_ptr<dds::Node> node = OpenNode(common, "coilsim-send");
@@ -80,20 +102,42 @@ int Exchange(const CommonOptions& common, const msg::Command& command, double ti
               << "' (transport " << dds::TransportName(common.transport) << ") within " << timeout_s << " s\n";
     return kExitTimeout;
   }
-  if (!writer.Write(command)) {
-    std::cerr << "coilsim send: the command could not be written\n";
-    return kExitDdsError;
-  }
-  while (const auto event = events.PopUntil(deadline)) {
-    if (event->client_id() != command.client_id() || event->sequence_number() != command.sequence_number()) {
-      continue;  // an answer to someone else, or a notice
+  msg::Command current = command;
+  if (as_role != 0) {
+    msg::Command request = command;
+    request.kind(msg::COMMAND_REQUEST_CONTROL);
+    request.value(as_role);
+    const auto answer = SendAndWait(&writer, &events, request, deadline);
+    if (!answer) {
+      std::cerr << "coilsim send: the server did not answer the control request within " << timeout_s << " s\n";
+      return kExitTimeout;
     }
-    std::cout << (json ? ToJson(*event).dump() : FormatLine(*event)) << std::endl;
-    return event->accepted() ? kExitOk : kExitRejected;
+    if (!answer->accepted()) {
+      std::cout << (json ? ToJson(*answer).dump() : FormatLine(*answer)) << std::endl;
+      return kExitRejected;
+    }
+    current.sequence_number(command.sequence_number() + 1);
   }
-  std::cerr << "coilsim send: the server did not answer command " << command.sequence_number() << " within "
-            << timeout_s << " s\n";
-  return kExitTimeout;
+  const auto answer = SendAndWait(&writer, &events, current, deadline);
+  if (!answer) {
+    std::cerr << "coilsim send: the server did not answer command " << current.sequence_number() << " within "
+              << timeout_s << " s\n";
+    return kExitTimeout;
+  }
+  std::cout << (json ? ToJson(*answer).dump() : FormatLine(*answer)) << std::endl;
+  if (!answer->accepted()) return kExitRejected;
+  const auto hold_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(hold_s));
+  while (Clock::now() < hold_end) {
+    std::this_thread::sleep_until(std::min(hold_end, Clock::now() + std::chrono::milliseconds(500)));
+    if (Clock::now() >= hold_end) break;
+    current.sequence_number(current.sequence_number() + 1);
+    const auto again = SendAndWait(&writer, &events, current, Clock::now() + std::chrono::seconds(1));
+    if (again && !again->accepted()) {
+      std::cout << (json ? ToJson(*again).dump() : FormatLine(*again)) << std::endl;
+      return kExitRejected;
+    }
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -101,7 +145,10 @@ int Exchange(const CommonOptions& common, const msg::Command& command, double ti
 std::string SendHelp() {
   std::ostringstream out;
   out << "Usage: coilsim send KIND [OPTIONS]\n\n"
-         "Publishes one command on the session and waits for the server's answer.\n"
+         "Publishes one command on the session and waits for the server's answer. Unless --as none,\n"
+         "it first asks for the operator role (the server accepts motion commands only from the\n"
+         "client in control). The server stops the coil when this process ends (its liveliness is\n"
+         "lost): use --hold S to keep a push going for S seconds.\n"
          "Exit code: 0 accepted, 1 rejected, 2 usage error, 3 no server or no answer in time,\n"
          "4 DDS error.\n\nKinds:\n";
   for (const auto& kind : SendKinds()) {
@@ -139,8 +186,28 @@ int RunSend(const std::vector<std::string>& args) {
       throw UsageError("--timeout: expected a finite number of seconds >= 0, got '" + *text + "'");
     }
   }
+  int as_role = 1;
+  if (const auto text = parsed.Value("as")) {
+    if (*text == "operator") {
+      as_role = 1;
+    } else if (*text == "instructor") {
+      as_role = 2;
+    } else if (*text == "none") {
+      as_role = 0;
+    } else {
+      throw UsageError("--as: expected operator, instructor or none, got '" + *text + "'");
+    }
+  }
+  double hold_s = 0.0;
+  if (const auto text = parsed.Value("hold")) {
+    hold_s = ParseNumber(*text, "--hold");
+    if (!std::isfinite(hold_s) || hold_s < 0.0 || hold_s > 86400.0) {
+      throw UsageError("--hold: expected a number of seconds within 0..86400, got '" + *text + "'");
+    }
+  }
   const msg::Command command = BuildCommand(*kind, parsed, common.session, common.client_id, SequenceNumberNow());
-  return Exchange(common, command, timeout_s, parsed.Has("json"));
+  if (command.kind() == msg::COMMAND_REQUEST_CONTROL || command.kind() == msg::COMMAND_RELEASE_CONTROL) as_role = 0;
+  return Exchange(common, command, timeout_s, parsed.Has("json"), as_role, hold_s);
 }
 
 }  // namespace coilsim::cli

@@ -4,11 +4,17 @@ add_library(coilsim_server STATIC
   case_file.cc
   gesture.cc
   batch.cc
-  wall_builder.cc)
+  wall_builder.cc
+  command_gate.cc
+  session_log.cc)
 target_include_directories(coilsim_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_server PUBLIC coilsim_physics coilsim_segmentation nlohmann_json::nlohmann_json
                       PRIVATE coilsim_warnings)
 target_compile_definitions(coilsim_server PUBLIC COILSIM_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 
+# The live loop: the only code of the server that talks DDS.
+add_library(coilsim_live STATIC live_server.cc)
+target_link_libraries(coilsim_live PUBLIC coilsim_server coilsim_idl PRIVATE coilsim_version coilsim_warnings)
+
 add_executable(coilsim-server main.cc)
-target_link_libraries(coilsim-server PRIVATE coilsim_server coilsim_idl coilsim_version coilsim_warnings)
+target_link_libraries(coilsim-server PRIVATE coilsim_live coilsim_server coilsim_idl coilsim_version coilsim_warnings)

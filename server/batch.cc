@@ -33,8 +33,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
     result["status"] = "invalid case: " + error;
     return result;
   }
-  Controls controls;
-  controls.input.tip_pose = c.tip;
+  Controls controls = InitialControls(c.tip);
   if (!options.has_gesture) controls.input.push_speed_m_per_s = c.run.push_speed_m_per_s;
 
   const double h = c.model.time_step_s;
@@ -72,6 +71,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
       data.time_s = static_cast<double>(data.step) * h;
       continue;
     }
+    AdvanceControls(c.run.tip_limits, h, &controls);
     const auto t0 = std::chrono::steady_clock::now();
     physics::Step(c.model, controls.input, &data);
     const auto t1 = std::chrono::steady_clock::now();

@@ -225,6 +225,13 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   if (r.ok() && !(c.run.push_speed_m_per_s > 0.0 && c.run.push_speed_m_per_s <= c.model.max_push_speed_m_per_s)) {
     r.Fail("case.run.push_speed_mm_per_s must lie in (0, max_push_speed_mm_per_s]");
   }
+  c.run.tip_limits.max_speed_m_per_s = 1e-3 * r.Number(run, "max_tip_speed_mm_per_s", "case.run", 20.0);
+  c.run.tip_limits.max_rate_rad_per_s = M_PI / 180.0 * r.Number(run, "max_tip_rate_deg_per_s", "case.run", 57.29577951308232);
+  c.run.tip_margin_m = 1e-3 * r.Number(run, "tip_margin_mm", "case.run", 10.0);
+  if (r.ok() && !(c.run.tip_limits.max_speed_m_per_s > 0.0 && c.run.tip_limits.max_rate_rad_per_s > 0.0 &&
+                  c.run.tip_margin_m >= 0.0)) {
+    r.Fail("case.run.max_tip_speed_mm_per_s and max_tip_rate_deg_per_s must be > 0, tip_margin_mm >= 0");
+  }
   if (r.ok() && !(c.run.settle_time_s >= 0.0 && c.run.max_sim_time_s > 0.0)) {
     r.Fail("case.run.settle_time_s must be >= 0 and max_sim_time_s > 0");
   }

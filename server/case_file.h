@@ -9,6 +9,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "physics/sim.h"
+#include "server/gesture.h"
 
 namespace coilsim::server {
 
@@ -37,6 +38,8 @@ struct RunSettings {
   double push_speed_m_per_s = 0.01;  // m/s, default push when there is no gesture
   double settle_time_s = 1.0;        // s, simulated after the last command / full deployment
   double max_sim_time_s = 120.0;     // s, hard stop
+  TipLimits tip_limits;              // how fast the catheter tip follows commanded poses
+  double tip_margin_m = 0.01;        // m, a commanded tip may lie this far outside the wall's bounding box
 };
 
 struct Case {

@@ -30,7 +30,14 @@ bool ApplyControl(const physics::SimModel& model, const physics::CatheterPose& i
       in.rotation_rate_rad_per_s = command.value_si;
       return true;
     case ControlKind::kTipPose:
-      in.tip_pose = command.tip;
+      controls->tip_target = command.tip;
+      controls->tip_target.tip_orientation.normalize();
+      return true;
+    case ControlKind::kStopMotion:
+      in.feed = physics::FeedMode::kSpeed;
+      in.push_speed_m_per_s = 0.0;
+      in.rotation_rate_rad_per_s = 0.0;
+      controls->tip_target = in.tip_pose;
       return true;
     case ControlKind::kPause:
       controls->paused = true;
@@ -52,8 +59,7 @@ bool ApplyControl(const physics::SimModel& model, const physics::CatheterPose& i
       data->time_s = time_s;
       data->step = step;
       data->counters = counters;
-      *controls = Controls{};
-      controls->input.tip_pose = initial_tip;
+      *controls = InitialControls(initial_tip);
       return true;
     }
     case ControlKind::kDetach:
@@ -85,6 +91,71 @@ bool ApplyControl(const physics::SimModel& model, const physics::CatheterPose& i
   }
   *why = "unknown command";
   return false;
+}
+
+namespace {
+constexpr ControlKind kAllKinds[] = {ControlKind::kPushSpeed, ControlKind::kTargetLength, ControlKind::kRotationRate,
+                                     ControlKind::kTipPose,   ControlKind::kPause,        ControlKind::kResume,
+                                     ControlKind::kReset,     ControlKind::kNextCoil,     ControlKind::kDetach,
+                                     ControlKind::kStopMotion};
+}  // namespace
+
+const char* ControlKindName(ControlKind kind) {
+  switch (kind) {
+    case ControlKind::kPushSpeed: return "push_speed";
+    case ControlKind::kTargetLength: return "target_length";
+    case ControlKind::kRotationRate: return "rotation_rate";
+    case ControlKind::kTipPose: return "tip_pose";
+    case ControlKind::kPause: return "pause";
+    case ControlKind::kResume: return "resume";
+    case ControlKind::kReset: return "reset";
+    case ControlKind::kNextCoil: return "next_coil";
+    case ControlKind::kDetach: return "detach";
+    case ControlKind::kStopMotion: return "stop_motion";
+  }
+  return "unknown";
+}
+
+bool ParseControlKind(const std::string& name, ControlKind* out) {
+  for (ControlKind kind : kAllKinds) {
+    if (name == ControlKindName(kind)) {
+      *out = kind;
+      return true;
+    }
+  }
+  return false;
+}
+
+Controls InitialControls(const physics::CatheterPose& tip) {
+  Controls controls;
+  controls.input.tip_pose = tip;
+  controls.tip_target = tip;
+  return controls;
+}
+
+void AdvanceControls(const TipLimits& limits, double time_step_s, Controls* controls) {
+  physics::CatheterPose& now = controls->input.tip_pose;
+  const physics::CatheterPose& target = controls->tip_target;
+  const Vec3 d = target.tip_position_m - now.tip_position_m;
+  const double step_m = limits.max_speed_m_per_s * time_step_s;
+  const double dist_m = d.norm();
+  now.tip_position_m = dist_m <= step_m ? target.tip_position_m : Vec3(now.tip_position_m + (step_m / dist_m) * d);
+  const double angle_rad = now.tip_orientation.angularDistance(target.tip_orientation);
+  const double step_rad = limits.max_rate_rad_per_s * time_step_s;
+  if (angle_rad <= step_rad) {
+    now.tip_orientation = target.tip_orientation;
+  } else {
+    now.tip_orientation = now.tip_orientation.slerp(step_rad / angle_rad, target.tip_orientation).normalized();
+  }
+}
+
+bool ControlsMoving(const Controls& controls, double deployed_length_m) {
+  const physics::StepInput& in = controls.input;
+  const bool feeding = in.feed == physics::FeedMode::kSpeed ? in.push_speed_m_per_s != 0.0
+                                                            : std::abs(in.target_length_m - deployed_length_m) > 1e-9;
+  const bool tip_moving = !controls.tip_target.tip_position_m.isApprox(in.tip_pose.tip_position_m, 0.0) ||
+                          controls.tip_target.tip_orientation.angularDistance(in.tip_pose.tip_orientation) > 0.0;
+  return feeding || in.rotation_rate_rad_per_s != 0.0 || tip_moving;
 }
 
 namespace {

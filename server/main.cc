@@ -1,25 +1,57 @@
-// coilsim-server: the simulation server. Batch mode runs a case as fast as
-// possible without DDS and writes a result JSON.
+// coilsim-server: the simulation server. Live mode (the default) runs the
+// real-time loop and its DDS topics until SIGINT / SIGTERM; batch mode runs a
+// case as fast as possible without DDS and writes a result JSON; replay mode
+// re-runs a live session's log in lockstep.
+#include <atomic>
+#include <climits>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "coilsim/version.h"
 #include "server/batch.h"
+#include "server/live_server.h"
+#include "server/session_log.h"
 
 namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop.store(true); }
 
 void PrintUsage(FILE* out) {
   std::fprintf(out,
                "coilsim-server %s - coil embolization simulation server\n\n"
                "Usage:\n"
+               "  coilsim-server [--case CASE.json] [--domain N] [--session NAME] [live options]\n"
                "  coilsim-server --batch [--case CASE.json] --result RESULT.json [--gesture GESTURE.json]\n"
+               "  coilsim-server --replay SESSION.jsonl --result RESULT.json [--case CASE.json]\n"
                "  coilsim-server --help | --version\n\n"
-               "Options:\n"
+               "Live mode (the default) runs the real-time loop and publishes the coil on DDS until\n"
+               "SIGINT or SIGTERM (docs/server.md, docs/topics.md):\n"
+               "  --domain N               DDS domain id, 0..232 (default 0)\n"
+               "  --session NAME           session name = DDS partition coilsim.NAME (default 'default')\n"
+               "  --transport loopback|lan loopback: 127.0.0.1 only (default); lan: every interface\n"
+               "  --instructor ID          a client id allowed the instructor role (repeatable; without\n"
+               "                           any, every client may take it)\n"
+               "  --silence-timeout-s S    stop the coil when the controller sends nothing for S s while\n"
+               "                           it moves (default 2; 0 disables)\n"
+               "  --state-rate-hz F        minimum state rate (default 60)\n"
+               "  --session-log FILE       the session log (default coilsim-session-NAME-UTC.jsonl here)\n"
+               "  --no-session-log         do not write one\n"
+               "  --duration-s S           stop after S s of wall time (default: run until a signal)\n\n"
+               "Batch and replay:\n"
                "  --batch            run the case as fast as possible, without DDS, and write RESULT.json\n"
+               "  --replay FILE      re-run a session log in lockstep (commands at their step indices)\n"
+               "                     and report whether the final nodes match the live run bit for bit\n"
                "  --case FILE        case file (docs/case-format.md); default: the built-in case\n"
                "                     (100 mm helical coil, 6 mm loops, 200 beams, free space)\n"
                "  --result FILE      where to write the batch result (JSON)\n"
@@ -28,8 +60,7 @@ void PrintUsage(FILE* out) {
                "                     case's push speed until fully deployed, then let it settle\n"
                "  --export-dir DIR   also write DIR/coil.vtk (final coil, VTK polyline) and, with a\n"
                "                     wall, DIR/wall.vtp, for ParaView\n\n"
-               "Cases shipped with the sources: server/cases/*.json\n"
-               "Live mode (the real-time DDS loop) is not built yet in this version.\n",
+               "Cases shipped with the sources: server/cases/*.json\n",
                coilsim::kVersion);
 }
 
@@ -38,11 +69,91 @@ int Fail(const std::string& message) {
   return 2;
 }
 
+
+bool ParseNumber(const std::string& text, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' && std::isfinite(*out);
+}
+
+// Loads a case file (or the built-in case) and keeps its JSON for the session log.
+bool LoadCaseWithJson(const std::string& path, coilsim::server::Case* c, nlohmann::json* json, std::string* base_dir,
+                      std::string* error) {
+  if (path.empty()) {
+    *json = nlohmann::json::parse(coilsim::server::DefaultCaseJson());
+    *base_dir = ".";
+    if (!coilsim::server::ParseCase(*json, ".", c, error)) {
+      *error = "built-in case: " + *error;
+      return false;
+    }
+    return true;
+  }
+  std::ifstream in(path);
+  if (!in) {
+    *error = "cannot open case file " + path;
+    return false;
+  }
+  *json = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (json->is_discarded()) {
+    *error = "case file " + path + " is not valid JSON";
+    return false;
+  }
+  char resolved[4096];
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
+  *base_dir = realpath(dir.c_str(), resolved) != nullptr ? std::string(resolved) : dir;
+  if (!coilsim::server::ParseCase(*json, *base_dir, c, error)) {
+    *error = path + ": " + *error;
+    return false;
+  }
+  return true;
+}
+
+int RunReplayMode(const std::string& log_path, const std::string& case_path, const std::string& result_path) {
+  coilsim::server::SessionRecord record;
+  std::string error;
+  if (!coilsim::server::LoadSessionLog(log_path, &record, &error)) return Fail(error);
+  coilsim::server::Case c;
+  if (case_path.empty()) {
+    if (!coilsim::server::CaseFromLog(record, &c, &error)) return Fail(log_path + ": " + error);
+  } else {
+    nlohmann::json json;
+    std::string base_dir;
+    if (!LoadCaseWithJson(case_path, &c, &json, &base_dir, &error)) return Fail(error);
+  }
+  std::fprintf(stderr, "coilsim-server: replaying %zu commands of %s in lockstep (case '%s')\n",
+               record.commands.size(), log_path.c_str(), c.name.c_str());
+  const nlohmann::json result = coilsim::server::RunReplay(c, record);
+  std::ofstream out(result_path);
+  if (!out) return Fail("cannot write " + result_path);
+  out << result.dump(1) << "\n";
+  out.close();
+  if (!out) return Fail("writing " + result_path + " failed");
+  const std::string status = result.value("status", "?");
+  std::fprintf(stderr, "coilsim-server: replay %s: %lld steps%s\n", status.c_str(),
+               static_cast<long long>(result.value("steps", 0LL)),
+               !result.contains("matches_live") ? " (the log has no end line to compare with)"
+               : result["matches_live"].get<bool>() ? ", final nodes identical to the live run"
+                                                     : ", final nodes DIFFER from the live run");
+  if (status != "ok") return 1;
+  return result.contains("matches_live") && !result["matches_live"].get<bool>() ? 1 : 0;
+}
+
+std::string DefaultLogPath(const std::string& session) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y%m%dT%H%M%SZ", &tm);
+  return "coilsim-session-" + session + "-" + stamp + ".jsonl";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool batch = false;
-  std::string case_path, result_path, gesture_path, export_dir;
+  bool batch = false, no_log = false;
+  std::string case_path, result_path, gesture_path, export_dir, replay_path, log_path;
+  coilsim::server::LiveOptions live;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -50,6 +161,8 @@ int main(int argc, char** argv) {
       *out = argv[++i];
       return true;
     };
+    std::string text;
+    double number = 0.0;
     if (arg == "--help" || arg == "-h") {
       PrintUsage(stdout);
       return 0;
@@ -66,23 +179,69 @@ int main(int argc, char** argv) {
       if (!value(&gesture_path)) return Fail("--gesture needs a file");
     } else if (arg == "--export-dir") {
       if (!value(&export_dir)) return Fail("--export-dir needs a folder");
+    } else if (arg == "--replay") {
+      if (!value(&replay_path)) return Fail("--replay needs a session log");
+    } else if (arg == "--domain") {
+      if (!value(&text) || !ParseNumber(text, &number) || number != std::floor(number) || number < 0 || number > 232) {
+        return Fail("--domain needs an integer within 0..232");
+      }
+      live.domain_id = static_cast<int>(number);
+    } else if (arg == "--session") {
+      if (!value(&live.session) || live.session.empty()) return Fail("--session needs a non-empty name");
+    } else if (arg == "--transport") {
+      if (!value(&text) || !coilsim::dds::ParseTransport(text, &live.transport)) {
+        return Fail("--transport needs 'loopback' or 'lan'");
+      }
+    } else if (arg == "--instructor") {
+      if (!value(&text) || text.empty()) return Fail("--instructor needs a client id");
+      live.instructors.push_back(text);
+    } else if (arg == "--silence-timeout-s") {
+      if (!value(&text) || !ParseNumber(text, &number) || number < 0.0) {
+        return Fail("--silence-timeout-s needs a number of seconds >= 0");
+      }
+      live.silence_timeout_s = number;
+    } else if (arg == "--state-rate-hz") {
+      if (!value(&text) || !ParseNumber(text, &number) || number < 1.0 || number > 1000.0) {
+        return Fail("--state-rate-hz needs a rate within 1..1000");
+      }
+      live.state_rate_hz = number;
+    } else if (arg == "--duration-s") {
+      if (!value(&text) || !ParseNumber(text, &number) || number <= 0.0) {
+        return Fail("--duration-s needs a number of seconds > 0");
+      }
+      live.duration_s = number;
+    } else if (arg == "--session-log") {
+      if (!value(&log_path) || log_path.empty()) return Fail("--session-log needs a file");
+    } else if (arg == "--no-session-log") {
+      no_log = true;
     } else {
       return Fail("unknown argument '" + arg + "' (see coilsim-server --help)");
     }
   }
-  if (!batch) {
-    return Fail("live mode is not available in this version; use --batch (see coilsim-server --help)");
+  if (!replay_path.empty()) {
+    if (batch) return Fail("--replay and --batch exclude each other");
+    if (result_path.empty()) return Fail("--replay needs --result FILE");
+    return RunReplayMode(replay_path, case_path, result_path);
   }
-  if (result_path.empty()) return Fail("--batch needs --result FILE");
 
   coilsim::server::Case c;
-  std::string error;
-  if (case_path.empty()) {
-    const auto json = nlohmann::json::parse(coilsim::server::DefaultCaseJson());
-    if (!coilsim::server::ParseCase(json, ".", &c, &error)) return Fail("built-in case: " + error);
-  } else if (!coilsim::server::LoadCase(case_path, &c, &error)) {
-    return Fail(error);
+  std::string error, base_dir;
+  nlohmann::json case_json;
+  if (!LoadCaseWithJson(case_path, &c, &case_json, &base_dir, &error)) return Fail(error);
+
+  if (!batch) {
+    live.case_json = case_json;
+    live.case_source = case_path.empty() ? "built-in" : case_path;
+    live.case_base_dir = base_dir;
+    if (!no_log) live.session_log_path = log_path.empty() ? DefaultLogPath(live.session) : log_path;
+    struct sigaction action {};
+    action.sa_handler = OnSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    return coilsim::server::RunLive(c, live, g_stop);
   }
+  if (result_path.empty()) return Fail("--batch needs --result FILE");
   coilsim::server::BatchOptions options;
   if (!gesture_path.empty()) {
     options.has_gesture = true;
