@@ -187,16 +187,17 @@ Verdict CommandGate::CheckRole(const IncomingCommand& c) {
   }
   Verdict v;
   v.accepted = true;
-  if (role == 0) {  // release
+  if (role == 0) {  // release control; request_control 0 also gives up the instructor role
     const bool was_controller = !controller_.empty() && controller_ == c.client_id;
-    instructors_.erase(c.client_id);
+    if (kind == WireKind::kRequestControl) instructors_.erase(c.client_id);
     if (was_controller) {
       controller_.clear();
       v.stop_motion = true;
       v.text = "control released; the coil stops";
     } else {
-      v.text = "observer";
+      v.text = "not in control";
     }
+    if (instructors_.count(c.client_id) > 0) v.text += " (still instructor: may pause, resume, reset, take control)";
     return v;
   }
   if (role == 1) {

@@ -25,8 +25,9 @@
 //   - REQUEST_CONTROL value 2 (instructor): granted to any client when the
 //     server has no instructor list, else only to the listed ids; the
 //     instructor takes control from whoever held it (who is told by an event).
-//   - REQUEST_CONTROL value 0 or RELEASE_CONTROL: gives the role back; the
-//     motion it was driving stops.
+//   - RELEASE_CONTROL: gives control back (an instructor stays instructor);
+//     REQUEST_CONTROL value 0: back to observer, instructor role included.
+//     Either way, the motion the client was driving stops.
 //   - The controller may send every kind; an instructor who is not in control
 //     may still pause, resume and reset (to lead a rehearsal).
 //   - A client whose liveliness is lost loses its role (ClientLost).
