@@ -108,7 +108,11 @@ void ApplyPolicy(TopicKind topic, Qos* qos) {
   qos->history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos->history().depth = policy.depth;
   if (topic == TopicKind::kCommand) {
-    qos->liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    // MANUAL_BY_TOPIC, asserted by each command writer (dds_node.h): with
+    // AUTOMATIC, Fast DDS 2.9 lets any live writer of another participant
+    // assert all of them (eProsima/Fast-DDS#4373, fixed after 2.9), so a
+    // killed client was only noticed at the participant lease.
+    qos->liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     qos->liveliness().lease_duration = ToDuration(kCommandLivelinessLeaseS);
   }
 }
@@ -118,9 +122,6 @@ void ApplyPolicy(TopicKind topic, Qos* qos) {
 fdds::DataWriterQos MakeWriterQos(TopicKind topic) {
   fdds::DataWriterQos qos;
   ApplyPolicy(topic, &qos);
-  if (topic == TopicKind::kCommand) {
-    qos.liveliness().announcement_period = ToDuration(kCommandLivelinessLeaseS / 2.0);
-  }
   // Reliable writers announce heartbeats every 100 ms (the 3 s default made a
   // lost first command wait up to 3 s for its repair).
   qos.reliable_writer_qos().times.heartbeatPeriod = ToDuration(0.1);

@@ -26,3 +26,15 @@ add_dependencies(coilsim_cli_test coilsim)
 gtest_discover_tests(coilsim_cli_test
   TEST_PREFIX "cli."
   PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=172" TIMEOUT 30 LABELS "dds;cli")
+
+# The live server against loopback clients: one server process per test.
+add_executable(live_server_test live_server_test.cc)
+target_link_libraries(live_server_test PRIVATE coilsim_dds_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main coilsim_warnings)
+target_compile_definitions(live_server_test PRIVATE COILSIM_SERVER_PATH="$<TARGET_FILE:coilsim-server>"
+                           COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
+                           COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases")
+add_dependencies(live_server_test coilsim-server coilsim)
+gtest_discover_tests(live_server_test
+  TEST_PREFIX "live."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=173" TIMEOUT 60 LABELS "dds;live")

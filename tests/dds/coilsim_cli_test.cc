@@ -243,7 +243,7 @@ TEST(CoilsimCliSend, AcceptedCommandExitsWith0) {
   const std::string session = TestSession("cli-send-accepted");
   const auto start = std::chrono::system_clock::now().time_since_epoch();
   const SendOutcome outcome = SendThroughFakeServer(
-      session, {"send", "push", "--speed-mm-per-s", "2.5", "--client-id", "cli-test", "--timeout", "8"}, true);
+      session, {"send", "push", "--speed-mm-per-s", "2.5", "--client-id", "cli-test", "--timeout", "8", "--as", "none"}, true);
   ASSERT_TRUE(outcome.command) << outcome.err;
   EXPECT_EQ(outcome.command->session(), session);
   EXPECT_EQ(outcome.command->client_id(), "cli-test");
@@ -259,7 +259,7 @@ TEST(CoilsimCliSend, AcceptedCommandExitsWith0) {
 TEST(CoilsimCliSend, RejectedCommandExitsWith1AndPrintsTheReason) {
   const std::string session = TestSession("cli-send-rejected");
   const SendOutcome outcome = SendThroughFakeServer(
-      session, {"send", "tip", "--position-mm", "1,2,3", "--direction", "0,1,0", "--json", "--timeout", "8"}, false);
+      session, {"send", "tip", "--position-mm", "1,2,3", "--direction", "0,1,0", "--json", "--timeout", "8", "--as", "none"}, false);
   ASSERT_TRUE(outcome.command) << outcome.err;
   EXPECT_EQ(outcome.command->kind(), msg::COMMAND_TIP_POSE);
   EXPECT_EQ(outcome.command->tip_pose().position().z(), 3 * 1e-3);

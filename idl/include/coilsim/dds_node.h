@@ -7,6 +7,7 @@
 // destroyed before the Node they were made from (declare the Node first).
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -93,6 +94,38 @@ class MatchCounter {
   std::atomic<int> count_{0};
 };
 
+// Asserts a writer's MANUAL_BY_TOPIC liveliness every `period` from a thread
+// of its own, until destroyed: the writer stays alive while its process runs.
+class LivelinessAsserter {
+ public:
+  LivelinessAsserter(eprosima::fastdds::dds::DataWriter* writer, double period_s)
+      : thread_([this, writer, period_s] {
+          const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>(period_s));
+          std::unique_lock<std::mutex> lock(mutex_);
+          while (!stop_) {
+            writer->assert_liveliness();
+            wake_.wait_for(lock, period, [this] { return stop_; });
+          }
+        }) {}
+  ~LivelinessAsserter() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  LivelinessAsserter(const LivelinessAsserter&) = delete;
+  LivelinessAsserter& operator=(const LivelinessAsserter&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts once the members above exist
+};
+
 template <typename T, typename PubSubType>
 class Writer : public eprosima::fastdds::dds::DataWriterListener {
  public:
@@ -100,8 +133,12 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
     auto* topic = node->TopicFor<PubSubType>(topic_name);
     writer_ = node->publisher()->create_datawriter(topic, MakeWriterQos(kind), this);
     if (writer_ == nullptr) throw DdsError("cannot create a DDS writer on " + topic_name);
+    if (kind == TopicKind::kCommand) {
+      asserter_ = std::make_unique<LivelinessAsserter>(writer_, kCommandLivelinessAssertS);
+    }
   }
   ~Writer() override {
+    asserter_.reset();
     if (writer_ != nullptr) node_->publisher()->delete_datawriter(writer_);
   }
   Writer(const Writer&) = delete;
@@ -121,6 +158,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   Node* node_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   MatchCounter matched_;
+  std::unique_ptr<LivelinessAsserter> asserter_;  // command writers only
 };
 
 template <typename T, typename PubSubType>

@@ -7,7 +7,7 @@
 //   coilsim/state    CoilState  best effort, keep last 1, volatile
 //   coilsim/metrics  Metrics    reliable, keep last 10, volatile
 //   coilsim/scene    Scene      reliable, keep last 1, transient local
-//   coilsim/command  Command    reliable, keep last 64, volatile, liveliness lease 0.4 s
+//   coilsim/command  Command    reliable, keep last 64, volatile, liveliness manual by topic, lease 0.4 s
 //   coilsim/event    Event      reliable, keep last 64, volatile
 // A session name becomes a DDS partition ("coilsim.<session>"), so that several
 // servers can share one domain without hearing each other.
@@ -30,9 +30,12 @@ inline constexpr const char* kEventTopic = "coilsim/event";
 
 enum class TopicKind { kState, kMetrics, kScene, kCommand, kEvent };
 
-// Liveliness lease of command writers: the server's deadman fires when a
-// controlling client's writer misses it (issue: at most 0.5 s).
-inline constexpr double kCommandLivelinessLeaseS = 0.4;  // s
+// Liveliness of command writers (MANUAL_BY_TOPIC): every command writer
+// asserts it every kCommandLivelinessAssertS from a thread of its own
+// (dds::Writer); the server's deadman fires when a controlling client's
+// writer misses the lease (issue: at most 0.5 s).
+inline constexpr double kCommandLivelinessLeaseS = 0.4;   // s
+inline constexpr double kCommandLivelinessAssertS = 0.1;  // s
 
 enum class Transport {
   kLoopback,  // UDPv4 on 127.0.0.1 only, unicast discovery (tests, one machine)
