@@ -7,4 +7,6 @@ mkdir -p "$build/bench"
   --benchmark_out="$build/bench/physics.json" --benchmark_out_format=json
 echo "bench: contact steps in the sphere case (deploys the coil first: several minutes)"
 "$build/bin/coilsim_contact_bench" --benchmark_out="$build/bench/contacts.json" --benchmark_out_format=json
-echo "bench: JSON in $build/bench/physics.json and $build/bench/contacts.json"
+echo "bench: live server (loop rate with 0 and 10 subscribers, deadman latency: about 40 s)"
+"$build/bin/coilsim_live_bench" | tee "$build/bench/live.json"
+echo "bench: JSON in $build/bench/physics.json, contacts.json and live.json"

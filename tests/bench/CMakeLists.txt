@@ -6,3 +6,12 @@ target_link_libraries(coilsim_bench PRIVATE coilsim_physics benchmark::benchmark
 # deploys the coil first; `make bench` only).
 add_executable(coilsim_contact_bench contact_bench.cc)
 target_link_libraries(coilsim_contact_bench PRIVATE coilsim_server benchmark::benchmark coilsim_warnings)
+
+# The live server: loop rate with 0 and 10 state subscribers, deadman latency
+# (starts its own server on loopback domain 174; `make bench` only).
+add_executable(coilsim_live_bench live_bench.cc)
+target_link_libraries(coilsim_live_bench PRIVATE coilsim_dds_test_support nlohmann_json::nlohmann_json coilsim_warnings)
+target_compile_definitions(coilsim_live_bench PRIVATE COILSIM_SERVER_PATH="$<TARGET_FILE:coilsim-server>"
+                           COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
+                           COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases")
+add_dependencies(coilsim_live_bench coilsim-server coilsim)
