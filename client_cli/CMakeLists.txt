@@ -6,6 +6,10 @@ add_library(coilsim_client STATIC
   common_options.cc
   json_convert.cc
   monitor.cc
+  mcap.cc
+  record.cc
+  replay.cc
+  export.cc
   names.cc
   send.cc
   text_format.cc)

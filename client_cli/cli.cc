@@ -12,6 +12,7 @@
 #include "common_options.h"
 #include "exit_codes.h"
 #include "monitor.h"
+#include "recording.h"
 #include "send.h"
 
 namespace coilsim::cli {
@@ -27,6 +28,9 @@ const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> subcommands = {
       {"send", "publish one command (push, pull, tip, pause, ...) and wait for the answer", RunSend},
       {"monitor", "print the state, scene, metrics and events of a session", RunMonitor},
+      {"record", "record the session's topics into an MCAP file", RunRecord},
+      {"replay", "replay a recording: its commands to a server, or its state to viewers", RunReplay},
+      {"export", "a recorded or live state stream to VTK files (.vtp per frame, .pvd series)", RunExport},
   };
   return subcommands;
 }

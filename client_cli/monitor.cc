@@ -16,6 +16,7 @@
 #include "exit_codes.h"
 #include "json_convert.h"
 #include "sample_queue.h"
+#include "stop_signal.h"
 #include "text_format.h"
 #include "coilsim/msg/coil_statePubSubTypes.h"
 #include "coilsim/msg/eventPubSubTypes.h"
@@ -36,33 +37,6 @@ constexpr size_t kQueueCapacity = 1024;
 // How often the main thread looks at the stop flag when no sample arrives.
 constexpr std::chrono::milliseconds kStopPollPeriod{100};
 const char* const kAllTopics[] = {"state", "metrics", "event", "scene"};
-
-volatile std::sig_atomic_t g_stop_requested = 0;
-extern "C" void RequestStop(int) { g_stop_requested = 1; }
-
-// Installs the SIGINT / SIGTERM handlers for its lifetime.
-class StopOnSignal {
- public:
-  StopOnSignal() {
-    g_stop_requested = 0;
-    struct sigaction action = {};
-    action.sa_handler = RequestStop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previous_int_);
-    sigaction(SIGTERM, &action, &previous_term_);
-  }
-  ~StopOnSignal() {
-    sigaction(SIGINT, &previous_int_, nullptr);
-    sigaction(SIGTERM, &previous_term_, nullptr);
-  }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
-  bool requested() const { return g_stop_requested != 0; }
-
- private:
-  struct sigaction previous_int_ = {};
-  struct sigaction previous_term_ = {};
-};
 
 std::vector<OptionSpec> MonitorOptionSpecs() {
   std::vector<OptionSpec> specs = {

@@ -102,6 +102,21 @@ int Exchange(const CommonOptions& common, const msg::Command& command, double ti
               << "' (transport " << dds::TransportName(common.transport) << ") within " << timeout_s << " s\n";
     return kExitTimeout;
   }
+  // Other readers of the command topic (a recorder) may be discovered a
+  // little after the server: wait until the match count stays put for
+  // 300 ms (at most 1 s), so that they receive the command too.
+  {
+    const auto settle_end = std::min(deadline, Clock::now() + std::chrono::seconds(1));
+    int count = writer.matched().count();
+    auto stable_since = Clock::now();
+    while (Clock::now() < settle_end && Clock::now() - stable_since < std::chrono::milliseconds(300)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (writer.matched().count() != count) {
+        count = writer.matched().count();
+        stable_since = Clock::now();
+      }
+    }
+  }
   msg::Command current = command;
   if (as_role != 0) {
     msg::Command request = command;

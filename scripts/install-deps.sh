@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev                      # case, gesture and result files
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   libfclib-dev                            # FCLIB contact problems (tests/fclib)
+  nodejs                                  # test only: recordings read by @mcap/core (skipped without npm)
 )
 
 missing=()

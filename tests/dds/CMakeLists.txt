@@ -38,3 +38,26 @@ add_dependencies(live_server_test coilsim-server coilsim)
 gtest_discover_tests(live_server_test
   TEST_PREFIX "live."
   PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=173" TIMEOUT 60 LABELS "dds;live")
+
+# MCAP: the writer/reader against the specification, and `coilsim record`
+# files read by the official TypeScript reader (@mcap/core from npm; skipped
+# when npm cannot reach its registry).
+add_executable(mcap_test mcap_test.cc)
+target_link_libraries(mcap_test PRIVATE coilsim_client GTest::gtest_main coilsim_warnings)
+gtest_discover_tests(mcap_test TEST_PREFIX "mcap.")
+add_test(NAME mcap.official_typescript_reader
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_ts/mcap_ts_test.sh $<TARGET_FILE:coilsim-server> $<TARGET_FILE:coilsim>
+                 ${PROJECT_SOURCE_DIR}/server/cases ${CMAKE_CURRENT_SOURCE_DIR}/mcap_ts/read_mcap.mjs)
+set_tests_properties(mcap.official_typescript_reader PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=176"
+                     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "dds;mcap")
+
+add_executable(recording_test recording_test.cc)
+target_link_libraries(recording_test PRIVATE coilsim_dds_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main coilsim_warnings)
+target_compile_definitions(recording_test PRIVATE COILSIM_SERVER_PATH="$<TARGET_FILE:coilsim-server>"
+                           COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
+                           COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases")
+add_dependencies(recording_test coilsim-server coilsim)
+gtest_discover_tests(recording_test
+  TEST_PREFIX "recording."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=177" TIMEOUT 90 LABELS "dds;mcap")
