@@ -125,9 +125,14 @@ fdds::DataWriterQos MakeWriterQos(TopicKind topic) {
   // Reliable writers announce heartbeats every 100 ms (the 3 s default made a
   // lost first command wait up to 3 s for its repair).
   qos.reliable_writer_qos().times.heartbeatPeriod = ToDuration(0.1);
-  // Large samples (wall meshes) are written asynchronously so a write never
-  // blocks the simulation loop on the network.
-  qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  // The scene (a wall mesh of up to megabytes, fragmented) is written
+  // asynchronously so that its write never blocks the simulation loop on the
+  // network. Every other topic is written synchronously: its samples are
+  // small (a 201-node state is 11 KB, one UDP datagram), a write costs
+  // 40-110 us, and the asynchronous thread added milliseconds of latency
+  // between a command and the state that reflects it (coilsim_live_bench).
+  qos.publish_mode().kind =
+      topic == TopicKind::kScene ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
 

@@ -262,10 +262,12 @@ class LiveLoop {
       ++ticks;
       ++ticks_since_state_;
       const Clock::time_point now = Clock::now();
-      if (ticks_since_state_ >= publish_every_ || Seconds(now - last_state_wall_) >= 1.0 / options_.state_rate_hz) {
+      if (publish_now_ || ticks_since_state_ >= publish_every_ ||
+          Seconds(now - last_state_wall_) >= 1.0 / options_.state_rate_hz) {
         PublishState();
         ticks_since_state_ = 0;
         last_state_wall_ = now;
+        publish_now_ = false;
       }
       if (Seconds(now - last_metrics_) >= 1.0 / options_.metrics_rate_hz) PublishMetrics(now);
       if (options_.print_status && Seconds(now - last_status_) >= 5.0) PrintStatus(now, start);
@@ -383,6 +385,7 @@ class LiveLoop {
       return false;
     }
     if (log_.is_open()) log_.Append(CommandLine(step, time_s, origin, client, sequence, command));
+    publish_now_ = true;  // the first state after a control change goes out at once (command-to-state latency)
     return true;
   }
 
@@ -508,6 +511,7 @@ class LiveLoop {
 
   int64_t publish_every_ = 1;     // 1, steps between state samples
   int64_t ticks_since_state_ = 0;
+  bool publish_now_ = false;      // a control changed: publish after this tick's step
   std::vector<double> step_times_s_;  // s, this metrics period
   double period_max_s_ = 0.0;         // s
   double last_step_s_ = 0.0;          // s

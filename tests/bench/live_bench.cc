@@ -2,7 +2,10 @@
 //   1. Loop rate with 0 and with 10 state subscribers (separate participants):
 //      the server's own metrics (real-time factor, step median, overruns)
 //      over a window, and the state rate each subscriber receives.
-//   2. Deadman latency: a `coilsim send push --hold` client killed with
+//   2. Command-to-state latency: a push (or pull) command written while the
+//      coil rests, until the first state sample whose deployed length moved;
+//      and the state rate one subscriber receives.
+//   3. Deadman latency: a `coilsim send push --hold` client killed with
 //      SIGKILL while it pushes; the time from the kill to the DEADMAN event,
 //      repeated.
 // Prints one JSON object. Loopback only, on its own domain (default 174).
@@ -23,6 +26,7 @@
 #include "child_process.h"
 #include "coilsim/dds_node.h"
 #include "coilsim/msg/coil_statePubSubTypes.h"
+#include "coilsim/msg/commandPubSubTypes.h"
 #include "coilsim/msg/eventPubSubTypes.h"
 #include "coilsim/msg/metricsPubSubTypes.h"
 
@@ -153,6 +157,76 @@ int Main(int argc, char** argv) {
     }
     out["subscribers_10"]["state_rate_hz_min"] = *std::min_element(rates.begin(), rates.end());
     out["subscribers_10"]["state_rate_hz_median"] = Median(rates);
+  }
+
+  // Command-to-state latency.
+  {
+    dds::Node node(domain, session, dds::ParticipantOptions{});
+    std::mutex mutex;
+    double deployed = 0.0;
+    int64_t state_count = 0;
+    std::vector<std::pair<Clock::time_point, double>> samples;  // arrival, deployed length
+    dds::Reader<msg::CoilState, msg::CoilStatePubSubType> reader(
+        &node, dds::kStateTopic, dds::TopicKind::kState, [&](const msg::CoilState& st, const auto&) {
+          std::lock_guard<std::mutex> lock(mutex);
+          deployed = st.deployed_length_m();
+          ++state_count;
+        });
+    dds::Writer<msg::Command, msg::CommandPubSubType> writer(&node, dds::kCommandTopic, dds::TopicKind::kCommand);
+    writer.matched().WaitFor(1, milliseconds(10000));
+    reader.matched().WaitFor(1, milliseconds(10000));
+    std::this_thread::sleep_for(milliseconds(500));
+    uint64_t seq = 0;
+    auto send = [&](msg::CommandKind kind, double value) {
+      msg::Command c;
+      c.session(session);
+      c.client_id("latency-bench");
+      c.sequence_number(++seq);
+      c.kind(kind);
+      c.value(value);
+      c.tip_pose().orientation().w(1.0);
+      writer.Write(c);
+    };
+    send(msg::COMMAND_REQUEST_CONTROL, 1.0);
+    std::this_thread::sleep_for(milliseconds(200));
+    int64_t count0 = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      count0 = state_count;
+    }
+    const auto rate_start = Clock::now();
+    std::vector<double> latencies_ms;
+    for (int k = 0; k < 60; ++k) {
+      double d0 = 0.0;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        d0 = deployed;
+      }
+      const double v = (k % 2 == 0) ? 0.01 : -0.01;  // push, then pull back
+      const Clock::time_point sent = Clock::now();
+      send(msg::COMMAND_PUSH_SPEED, v);
+      bool moved = false;
+      while (!moved && Clock::now() - sent < milliseconds(2000)) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        std::lock_guard<std::mutex> lock(mutex);
+        moved = v > 0 ? deployed > d0 + 1e-12 : deployed < d0 - 1e-12;
+      }
+      const double ms = 1e3 * Seconds(Clock::now() - sent);
+      latencies_ms.push_back(moved ? ms : -1.0);
+      std::this_thread::sleep_for(milliseconds(40));
+      send(msg::COMMAND_PUSH_SPEED, 0.0);
+      std::this_thread::sleep_for(milliseconds(60 + 7 * (k % 5)));  // vary the phase against the state period
+    }
+    const double rate_s = Seconds(Clock::now() - rate_start);
+    send(msg::COMMAND_RELEASE_CONTROL, 0.0);
+    std::this_thread::sleep_for(milliseconds(200));
+    std::vector<double> sorted = latencies_ms;
+    std::sort(sorted.begin(), sorted.end());
+    auto at = [&](double q) { return sorted[std::min(sorted.size() - 1, static_cast<size_t>(q * sorted.size()))]; };
+    std::lock_guard<std::mutex> lock(mutex);
+    out["command_to_state_ms"] = {{"samples", sorted.size()}, {"p50", at(0.5)}, {"p99", at(0.99)},
+                                  {"max", sorted.back()}, {"min", sorted.front()}};
+    out["subscribers_1_state_rate_hz"] = static_cast<double>(state_count - count0) / rate_s;
   }
 
   // Deadman latency.

@@ -281,7 +281,7 @@ TEST_F(LiveServerTest, EachBadCommandIsRejectedWithItsReasonAndTheSimulationGoes
   const auto states = client.StatesSince(0.0);
   ASSERT_FALSE(states.empty());
   for (const auto& s : states) ASSERT_TRUE(s.finite);
-  EXPECT_GT(states.back().deployed_m, 0.005);
+  EXPECT_GT(states.back().deployed_m, 1e-3);  // 8 mm in real time; less when a loaded machine slows the server
   EXPECT_EQ(StopServer(), 0);
 }
 

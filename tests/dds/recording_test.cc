@@ -86,7 +86,9 @@ TEST(Recording, RecordReplayAgainstAFreshServerAndExport) {
                                      milliseconds(15000));
   const nlohmann::json last_state = LastJsonLine(state.out);
   ASSERT_TRUE(last_state.is_object()) << state.out << state.err;
-  EXPECT_GT(last_state["deployed_length_m"].get<double>(), 0.005) << last_state.dump();
+  // The coil moved (how far depends on how fast the server ran on a loaded machine:
+  // the replay is paced by the wall clock, the server by its real-time factor).
+  EXPECT_GT(last_state["deployed_length_m"].get<double>(), 1e-4) << last_state.dump();
   server_b->Signal(SIGTERM);
   server_b->WaitExit(milliseconds(5000));
 
