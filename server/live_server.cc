@@ -384,7 +384,12 @@ class LiveLoop {
       if (why != nullptr) *why = std::string(ControlKindName(command.kind)) + ": " + reason;
       return false;
     }
-    if (log_.is_open()) log_.Append(CommandLine(step, time_s, origin, client, sequence, command));
+    if (log_.is_open() && !log_.Append(CommandLine(step, time_s, origin, client, sequence, command)) &&
+        log_.failed_writes() == 1) {
+      Notice(RejectReason::kNone, "the session log " + log_.path() +
+                                      " could not be written (disk full?): the run goes on, its replay will be incomplete");
+      std::fprintf(stderr, "coilsim-server: writing the session log %s failed\n", log_.path().c_str());
+    }
     publish_now_ = true;  // the first state after a control change goes out at once (command-to-state latency)
     return true;
   }
