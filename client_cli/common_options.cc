@@ -1,5 +1,7 @@
 #include "common_options.h"
 
+#include <cmath>
+
 #include <unistd.h>
 
 #include <climits>
@@ -32,6 +34,17 @@ CommonOptions ReadCommonOptions(const ParsedArgs& args) {
   options.client_id = args.Value("client-id").value_or(DefaultClientId());
   if (options.client_id.empty()) throw UsageError("--client-id: the client id must not be empty");
   return options;
+}
+
+std::optional<std::chrono::steady_clock::time_point> ReadDeadline(const ParsedArgs& args, const std::string& name) {
+  const auto text = args.Value(name);
+  if (!text) return std::nullopt;
+  const double seconds = ParseNumber(*text, "--" + name);
+  if (!std::isfinite(seconds) || seconds < 0.0) {
+    throw UsageError("--" + name + ": expected a finite number of seconds >= 0, got '" + *text + "'");
+  }
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
 }
 
 std::string DefaultClientId() {

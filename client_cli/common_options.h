@@ -1,7 +1,9 @@
 #pragma once
 // Options shared by every subcommand: where to find the server (domain,
 // session, transport) and who we are (client id).
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,10 @@ std::vector<OptionSpec> CommonOptionSpecs();
 
 // Reads the common options from `args` (defaults for the ones not given).
 CommonOptions ReadCommonOptions(const ParsedArgs& args);
+
+// The end time given by a "--NAME S" option (seconds from now, finite, >= 0),
+// or nullopt when the option was not given; a bad value is a UsageError.
+std::optional<std::chrono::steady_clock::time_point> ReadDeadline(const ParsedArgs& args, const std::string& name);
 
 // "cli-<hostname>-<pid>".
 std::string DefaultClientId();

@@ -162,12 +162,7 @@ int RunExport(const std::vector<std::string>& args) {
     }
   } else {
     const CommonOptions common = ReadCommonOptions(parsed);
-    std::optional<Clock::time_point> end;
-    if (const auto text = parsed.Value("duration")) {
-      const double duration_s = ParseNumber(*text, "--duration");
-      if (!std::isfinite(duration_s) || duration_s < 0.0) throw UsageError("--duration: expected seconds >= 0");
-      end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
-    }
+    const std::optional<Clock::time_point> end = ReadDeadline(parsed, "duration");
     const StopOnSignal stop;
     SampleQueue<msg::CoilState> states(4096);
     SampleQueue<msg::Scene> scenes(4);

@@ -418,6 +418,29 @@ bool McapWriter::Close(std::string* error) {
 
 // ------------------------------------------------------------------ reader
 
+namespace {
+
+void ReadSchema(In* r, std::map<uint16_t, McapSchema>* out) {
+  McapSchema s;
+  s.id = r->U16();
+  s.name = r->Str();
+  s.encoding = r->Str();
+  s.data = r->Bytes32();
+  if (r->ok()) (*out)[s.id] = std::move(s);
+}
+
+void ReadChannel(In* r, std::map<uint16_t, McapChannel>* out) {
+  McapChannel ch;
+  ch.id = r->U16();
+  ch.schema_id = r->U16();
+  ch.topic = r->Str();
+  ch.message_encoding = r->Str();
+  ch.metadata = r->StrMap();
+  if (r->ok()) (*out)[ch.id] = std::move(ch);
+}
+
+}  // namespace
+
 bool McapReader::Open(const std::string& path, std::string* error) {
   path_ = path;
   std::ifstream in(path, std::ios::binary);
@@ -481,20 +504,9 @@ bool McapReader::ReadSummary(std::string* error) {
     if (!in.ok() || length > in.left()) break;
     In r(in.here(), in.here() + length);
     if (op == kSchema) {
-      McapSchema s;
-      s.id = r.U16();
-      s.name = r.Str();
-      s.encoding = r.Str();
-      s.data = r.Bytes32();
-      if (r.ok()) schemas_[s.id] = s;
+      ReadSchema(&r, &schemas_);
     } else if (op == kChannel) {
-      McapChannel ch;
-      ch.id = r.U16();
-      ch.schema_id = r.U16();
-      ch.topic = r.Str();
-      ch.message_encoding = r.Str();
-      ch.metadata = r.StrMap();
-      if (r.ok()) channels_[ch.id] = ch;
+      ReadChannel(&r, &channels_);
     } else if (op == kChunkIndex) {
       McapChunkIndex ci;
       ci.message_start_time_ns = r.U64();
@@ -547,20 +559,9 @@ bool McapReader::ReadRecords(const uint8_t* begin, const uint8_t* end, bool in_c
     }
     In r(in.here(), in.here() + length);
     if (op == kSchema) {
-      McapSchema s;
-      s.id = r.U16();
-      s.name = r.Str();
-      s.encoding = r.Str();
-      s.data = r.Bytes32();
-      if (r.ok()) schemas_[s.id] = s;
+      ReadSchema(&r, &schemas_);
     } else if (op == kChannel) {
-      McapChannel ch;
-      ch.id = r.U16();
-      ch.schema_id = r.U16();
-      ch.topic = r.Str();
-      ch.message_encoding = r.Str();
-      ch.metadata = r.StrMap();
-      if (r.ok()) channels_[ch.id] = ch;
+      ReadChannel(&r, &channels_);
     } else if (op == kMessage) {
       McapMessage m;
       m.channel_id = r.U16();

@@ -112,14 +112,7 @@ int RunMonitor(const std::vector<std::string>& args) {
   const CommonOptions common = ReadCommonOptions(parsed);
   const std::set<std::string> topics = ReadTopics(parsed);
   const bool json = parsed.Has("json");
-  std::optional<Clock::time_point> end;
-  if (const auto text = parsed.Value("duration")) {
-    const double duration_s = ParseNumber(*text, "--duration");
-    if (!std::isfinite(duration_s) || duration_s < 0.0) {
-      throw UsageError("--duration: expected a finite number of seconds >= 0, got '" + *text + "'");
-    }
-    end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
-  }
+  const std::optional<Clock::time_point> end = ReadDeadline(parsed, "duration");
 
   const StopOnSignal stop;
   const std::unique_ptr<dds::Node> node = OpenNode(common, "coilsim-monitor");

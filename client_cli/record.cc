@@ -152,14 +152,7 @@ int RunRecord(const std::vector<std::string>& args) {
   } else {
     for (const auto& t : RecordedTopics()) topics.insert(t.short_name);
   }
-  std::optional<Clock::time_point> end;
-  if (const auto text = parsed.Value("duration")) {
-    const double duration_s = ParseNumber(*text, "--duration");
-    if (!std::isfinite(duration_s) || duration_s < 0.0) {
-      throw UsageError("--duration: expected a finite number of seconds >= 0, got '" + *text + "'");
-    }
-    end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
-  }
+  const std::optional<Clock::time_point> end = ReadDeadline(parsed, "duration");
 
   McapWriter writer;
   std::string error;

@@ -70,6 +70,19 @@ int Fail(const std::string& message) {
 }
 
 
+bool WriteJson(const std::string& path, const nlohmann::json& json, std::string* error) {
+  std::ofstream out(path);
+  if (out) {
+    out << json.dump(1) << "\n";
+    out.close();
+  }
+  if (!out) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+
 bool ParseNumber(const std::string& text, double* out) {
   char* end = nullptr;
   *out = std::strtod(text.c_str(), &end);
@@ -124,11 +137,7 @@ int RunReplayMode(const std::string& log_path, const std::string& case_path, con
   std::fprintf(stderr, "coilsim-server: replaying %zu commands of %s in lockstep (case '%s')\n",
                record.commands.size(), log_path.c_str(), c.name.c_str());
   const nlohmann::json result = coilsim::server::RunReplay(c, record);
-  std::ofstream out(result_path);
-  if (!out) return Fail("cannot write " + result_path);
-  out << result.dump(1) << "\n";
-  out.close();
-  if (!out) return Fail("writing " + result_path + " failed");
+  if (!WriteJson(result_path, result, &error)) return Fail(error);
   const std::string status = result.value("status", "?");
   std::fprintf(stderr, "coilsim-server: replay %s: %lld steps%s\n", status.c_str(),
                static_cast<long long>(result.value("steps", 0LL)),
@@ -250,11 +259,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "coilsim-server: batch run of case '%s' (%zu coil(s), h = %g s)\n", c.name.c_str(),
                c.model.coils.size(), c.model.time_step_s);
   const nlohmann::json result = coilsim::server::RunBatch(c, options);
-  std::ofstream out(result_path);
-  if (!out) return Fail("cannot write " + result_path);
-  out << result.dump(1) << "\n";
-  out.close();
-  if (!out) return Fail("writing " + result_path + " failed");
+  if (!WriteJson(result_path, result, &error)) return Fail(error);
   const std::string status = result.value("status", "?");
   std::fprintf(stderr,
                "coilsim-server: %s: %lld steps, %.3f s simulated in %.3f s (real-time factor %.1f), "
