@@ -278,4 +278,79 @@ const char* DefaultCaseJson() {
 })json";
 }
 
+const char* DefaultPhantomCaseJson() {
+  // Kept identical to server/cases/phantom-sphere.json (a test compares them).
+  return R"json({
+  "name": "phantom-sphere",
+  "description": "Built-in phantom of the live server: a 40 mm 3D framing coil (5 mm loops, 80 beams) pushed at 20 mm/s into a closed 6 mm spherical sac",
+  "time_step_s": 0.001,
+  "wall": {
+    "kind": "sphere",
+    "inner_diameter_mm": 6,
+    "center_mm": [
+      0,
+      0,
+      0
+    ],
+    "subdivisions": 4,
+    "elasticity_pa": 10000000.0,
+    "falloff_mm": 0.5
+  },
+  "neck": {
+    "point_mm": [
+      0,
+      0,
+      -3
+    ],
+    "normal": [
+      0,
+      0,
+      1
+    ]
+  },
+  "catheter": {
+    "tip_mm": [
+      0,
+      0,
+      -1.5
+    ],
+    "direction": [
+      0,
+      0,
+      1
+    ]
+  },
+  "coils": [
+    {
+      "shape": "3d",
+      "length_mm": 40,
+      "loop_diameter_mm": 5,
+      "primary_diameter_mm": 0.254,
+      "elements": 80,
+      "young_modulus_pa": 75000000000.0,
+      "poisson_ratio": 0.39,
+      "density_kg_per_m3": 21450,
+      "rayleigh_mass_per_s": 0,
+      "rayleigh_stiffness_s": 0.01,
+      "loop_turn_deg": 137.5
+    }
+  ],
+  "run": {
+    "push_speed_mm_per_s": 20,
+    "max_push_speed_mm_per_s": 50,
+    "settle_time_s": 0.3,
+    "max_sim_time_s": 10
+  },
+  "contact": {
+    "enabled": true,
+    "alarm_distance_mm": 0.05,
+    "wall_friction": 0.3,
+    "self_friction": 0.2,
+    "tolerance": 0.0001,
+    "max_iterations": 500,
+    "max_contacts": 800
+  }
+})json";
+}
+
 }  // namespace coilsim::server

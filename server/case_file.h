@@ -57,8 +57,11 @@ struct Case {
 bool ParseCase(const nlohmann::json& json, const std::string& base_dir, Case* out, std::string* error);
 bool LoadCase(const std::string& path, Case* out, std::string* error);
 
-// The built-in default case (free-space helical coil, the demo's case).
+// The built-in default case of batch runs (a free-space helical coil).
 const char* DefaultCaseJson();
+// The built-in phantom of the live server (a 3D coil into a closed 6 mm
+// sphere); also shipped as server/cases/phantom-sphere.json.
+const char* DefaultPhantomCaseJson();
 
 // Tip pose whose local z axis is `direction` (a unit vector), at `position_m`.
 physics::CatheterPose TipPose(const physics::Vec3& position_m, const physics::Vec3& direction);

@@ -52,7 +52,9 @@ void PrintUsage(FILE* out) {
                "  --batch            run the case as fast as possible, without DDS, and write RESULT.json\n"
                "  --replay FILE      re-run a session log in lockstep (commands at their step indices)\n"
                "                     and report whether the final nodes match the live run bit for bit\n"
-               "  --case FILE        case file (docs/case-format.md); default: the built-in case\n"
+               "  --case FILE        case file (docs/case-format.md); default in batch mode: the built-in\n"
+               "                     free-space case (below); in live mode: the built-in phantom\n"
+               "                     (server/cases/phantom-sphere.json: a 40 mm 3D coil, 6 mm sphere)\n"
                "                     (100 mm helical coil, 6 mm loops, 200 beams, free space)\n"
                "  --result FILE      where to write the batch result (JSON)\n"
                "  --gesture FILE     timed commands (push, pull, stop, target, rotate, tip, pause,\n"
@@ -90,10 +92,10 @@ bool ParseNumber(const std::string& text, double* out) {
 }
 
 // Loads a case file (or the built-in case) and keeps its JSON for the session log.
-bool LoadCaseWithJson(const std::string& path, coilsim::server::Case* c, nlohmann::json* json, std::string* base_dir,
-                      std::string* error) {
+bool LoadCaseWithJson(const std::string& path, bool live, coilsim::server::Case* c, nlohmann::json* json,
+                      std::string* base_dir, std::string* error) {
   if (path.empty()) {
-    *json = nlohmann::json::parse(coilsim::server::DefaultCaseJson());
+    *json = nlohmann::json::parse(live ? coilsim::server::DefaultPhantomCaseJson() : coilsim::server::DefaultCaseJson());
     *base_dir = ".";
     if (!coilsim::server::ParseCase(*json, ".", c, error)) {
       *error = "built-in case: " + *error;
@@ -132,7 +134,7 @@ int RunReplayMode(const std::string& log_path, const std::string& case_path, con
   } else {
     nlohmann::json json;
     std::string base_dir;
-    if (!LoadCaseWithJson(case_path, &c, &json, &base_dir, &error)) return Fail(error);
+    if (!LoadCaseWithJson(case_path, false, &c, &json, &base_dir, &error)) return Fail(error);
   }
   std::fprintf(stderr, "coilsim-server: replaying %zu commands of %s in lockstep (case '%s')\n",
                record.commands.size(), log_path.c_str(), c.name.c_str());
@@ -236,11 +238,11 @@ int main(int argc, char** argv) {
   coilsim::server::Case c;
   std::string error, base_dir;
   nlohmann::json case_json;
-  if (!LoadCaseWithJson(case_path, &c, &case_json, &base_dir, &error)) return Fail(error);
+  if (!LoadCaseWithJson(case_path, !batch, &c, &case_json, &base_dir, &error)) return Fail(error);
 
   if (!batch) {
     live.case_json = case_json;
-    live.case_source = case_path.empty() ? "built-in" : case_path;
+    live.case_source = case_path.empty() ? "built-in phantom" : case_path;
     live.case_base_dir = base_dir;
     if (!no_log) live.session_log_path = log_path.empty() ? DefaultLogPath(live.session) : log_path;
     struct sigaction action {};

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 namespace coilsim::server {
@@ -33,6 +35,17 @@ TEST(CaseFile, ShippedCasesLoad) {
   }
   closedir(dir);
   EXPECT_GE(count, 2);
+}
+
+TEST(CaseFile, BuiltInPhantomIsTheShippedPhantomCase) {
+  std::ifstream in(std::string(COILSIM_CASES_DIR) + "/phantom-sphere.json");
+  ASSERT_TRUE(in);
+  EXPECT_EQ(json::parse(in), json::parse(DefaultPhantomCaseJson()));
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(json::parse(DefaultPhantomCaseJson()), ".", &c, &error)) << error;
+  EXPECT_FALSE(c.wall_mesh.triangles.empty());
+  EXPECT_TRUE(c.model.contact.enabled);
 }
 
 TEST(CaseFile, UnitsAreConvertedAtTheEdge) {
