@@ -4,7 +4,10 @@ add_library(coilsim_client STATIC
   cli.cc
   command_builder.cc
   common_options.cc
+  gesture_client.cc
+  gesture_file.cc
   json_convert.cc
+  live_link.cc
   monitor.cc
   names.cc
   send.cc

@@ -11,6 +11,7 @@
 #include "coilsim/version.h"
 #include "common_options.h"
 #include "exit_codes.h"
+#include "gesture_client.h"
 #include "monitor.h"
 #include "send.h"
 
@@ -27,6 +28,7 @@ const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> subcommands = {
       {"send", "publish one command (push, pull, tip, pause, ...) and wait for the answer", RunSend},
       {"monitor", "print the state, scene, metrics and events of a session", RunMonitor},
+      {"gesture", "play a gesture file (timed commands) against a live server", RunGesture},
   };
   return subcommands;
 }
@@ -43,7 +45,8 @@ std::string MainHelp() {
   }
   out << "\nCommon options:\n"
       << FormatOptions(CommonOptionSpecs())
-      << "\nExit codes: 0 ok (send: accepted), 1 rejected, 2 usage error, 3 timeout, 4 DDS error.\n";
+      << "\nExit codes: 0 ok (send, gesture: accepted), 1 rejected, 2 usage error,\n"
+         "3 no server or no answer, 4 DDS error.\n";
   return out.str();
 }
 

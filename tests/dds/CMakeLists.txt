@@ -38,3 +38,24 @@ add_dependencies(live_server_test coilsim-server coilsim)
 gtest_discover_tests(live_server_test
   TEST_PREFIX "live."
   PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=173" TIMEOUT 60 LABELS "dds;live")
+
+# The gesture client against a live server, and the client's gesture reader
+# against the server's.
+add_executable(gesture_client_test gesture_client_test.cc)
+target_link_libraries(gesture_client_test PRIVATE coilsim_dds_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main coilsim_warnings)
+target_compile_definitions(gesture_client_test PRIVATE COILSIM_SERVER_PATH="$<TARGET_FILE:coilsim-server>"
+                           COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
+                           COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases"
+                           COILSIM_GESTURES_DIR="${PROJECT_SOURCE_DIR}/server/gestures")
+add_dependencies(gesture_client_test coilsim-server coilsim)
+gtest_discover_tests(gesture_client_test
+  TEST_PREFIX "gesture."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=175" TIMEOUT 60 LABELS "dds;cli")
+
+add_executable(gesture_parser_crosscheck_test gesture_parser_crosscheck_test.cc)
+target_link_libraries(gesture_parser_crosscheck_test PRIVATE coilsim_client coilsim_server GTest::gtest_main
+                      coilsim_warnings)
+target_compile_definitions(gesture_parser_crosscheck_test PRIVATE
+                           COILSIM_GESTURES_DIR="${PROJECT_SOURCE_DIR}/server/gestures")
+gtest_discover_tests(gesture_parser_crosscheck_test TEST_PREFIX "gesture.")
