@@ -4,6 +4,7 @@ add_library(coilsim_client STATIC
   cli.cc
   command_builder.cc
   common_options.cc
+  control.cc
   gesture_client.cc
   gesture_file.cc
   json_convert.cc
@@ -11,6 +12,7 @@ add_library(coilsim_client STATIC
   monitor.cc
   names.cc
   send.cc
+  terminal.cc
   text_format.cc)
 target_include_directories(coilsim_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coilsim_client

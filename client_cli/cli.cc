@@ -10,6 +10,7 @@
 #include "coilsim/dds_node.h"
 #include "coilsim/version.h"
 #include "common_options.h"
+#include "control.h"
 #include "exit_codes.h"
 #include "gesture_client.h"
 #include "monitor.h"
@@ -28,6 +29,7 @@ const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> subcommands = {
       {"send", "publish one command (push, pull, tip, pause, ...) and wait for the answer", RunSend},
       {"monitor", "print the state, scene, metrics and events of a session", RunMonitor},
+      {"control", "interactive control from a terminal: keys push, roll, pause, nudge the tip; live status", RunControl},
       {"gesture", "play a gesture file (timed commands) against a live server", RunGesture},
   };
   return subcommands;
@@ -45,7 +47,7 @@ std::string MainHelp() {
   }
   out << "\nCommon options:\n"
       << FormatOptions(CommonOptionSpecs())
-      << "\nExit codes: 0 ok (send, gesture: accepted), 1 rejected, 2 usage error,\n"
+      << "\nExit codes: 0 ok (send, gesture: accepted), 1 rejected, 2 usage error (control: no terminal),\n"
          "3 no server or no answer, 4 DDS error.\n";
   return out.str();
 }

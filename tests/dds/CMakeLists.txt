@@ -39,8 +39,19 @@ gtest_discover_tests(live_server_test
   TEST_PREFIX "live."
   PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=173" TIMEOUT 60 LABELS "dds;live")
 
-# The gesture client against a live server, and the client's gesture reader
-# against the server's.
+# The interactive client in a pty, the gesture client against a live server,
+# and the client's gesture reader against the server's.
+add_executable(control_tty_test control_tty_test.cc)
+target_link_libraries(control_tty_test PRIVATE coilsim_client coilsim_dds_test_support util GTest::gtest_main
+                      coilsim_warnings)
+target_compile_definitions(control_tty_test PRIVATE COILSIM_SERVER_PATH="$<TARGET_FILE:coilsim-server>"
+                           COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
+                           COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases")
+add_dependencies(control_tty_test coilsim-server coilsim)
+gtest_discover_tests(control_tty_test
+  TEST_PREFIX "control."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=175" TIMEOUT 60 LABELS "dds;cli")
+
 add_executable(gesture_client_test gesture_client_test.cc)
 target_link_libraries(gesture_client_test PRIVATE coilsim_dds_test_support nlohmann_json::nlohmann_json
                       GTest::gtest_main coilsim_warnings)
