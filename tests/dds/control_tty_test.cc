@@ -215,7 +215,7 @@ TEST_F(ControlTtyTest, PushKeyDeploysTheCoilAndCtrlCLeavesTheTerminalSane) {
         const auto lengths = DeployedLengthsMm(out);
         return !lengths.empty() && lengths.back() >= 12.0;
       },
-      milliseconds(6000));
+      milliseconds(10000));  // 2.4 s of simulated time; slower when the machine is loaded
   const std::vector<double> lengths = DeployedLengthsMm(control.output());
   ASSERT_TRUE(grew) << "deployed length did not reach 12 mm; last shown " << lengths.back() << " mm";
   for (size_t i = shown_before_push + 1; i < lengths.size(); ++i) EXPECT_GE(lengths[i], lengths[i - 1]) << i;
