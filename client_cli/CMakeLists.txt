@@ -4,7 +4,11 @@ add_library(coilsim_client STATIC
   cli.cc
   command_builder.cc
   common_options.cc
+  control.cc
+  gesture_client.cc
+  gesture_file.cc
   json_convert.cc
+  live_link.cc
   monitor.cc
   mcap.cc
   record.cc
@@ -12,6 +16,7 @@ add_library(coilsim_client STATIC
   export.cc
   names.cc
   send.cc
+  terminal.cc
   text_format.cc)
 target_include_directories(coilsim_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coilsim_client

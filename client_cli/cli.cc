@@ -10,7 +10,9 @@
 #include "coilsim/dds_node.h"
 #include "coilsim/version.h"
 #include "common_options.h"
+#include "control.h"
 #include "exit_codes.h"
+#include "gesture_client.h"
 #include "monitor.h"
 #include "recording.h"
 #include "send.h"
@@ -31,6 +33,8 @@ const std::vector<Subcommand>& Subcommands() {
       {"record", "record the session's topics into an MCAP file", RunRecord},
       {"replay", "replay a recording: its commands to a server, or its state to viewers", RunReplay},
       {"export", "a recorded or live state stream to VTK files (.vtp per frame, .pvd series)", RunExport},
+      {"control", "interactive control from a terminal: keys push, roll, pause, nudge the tip; live status", RunControl},
+      {"gesture", "play a gesture file (timed commands) against a live server", RunGesture},
   };
   return subcommands;
 }
@@ -47,7 +51,8 @@ std::string MainHelp() {
   }
   out << "\nCommon options:\n"
       << FormatOptions(CommonOptionSpecs())
-      << "\nExit codes: 0 ok (send: accepted), 1 rejected, 2 usage error, 3 timeout, 4 DDS error.\n";
+      << "\nExit codes: 0 ok (send, gesture: accepted), 1 rejected, 2 usage error (control: no terminal),\n"
+         "3 no server or no answer, 4 DDS error.\n";
   return out.str();
 }
 

@@ -61,3 +61,34 @@ add_dependencies(recording_test coilsim-server coilsim)
 gtest_discover_tests(recording_test
   TEST_PREFIX "recording."
   PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=177" TIMEOUT 90 LABELS "dds;mcap")
+# The interactive client in a pty, the gesture client against a live server,
+# and the client's gesture reader against the server's.
+add_executable(control_tty_test control_tty_test.cc)
+target_link_libraries(control_tty_test PRIVATE coilsim_client coilsim_dds_test_support util GTest::gtest_main
+                      coilsim_warnings)
+target_compile_definitions(control_tty_test PRIVATE COILSIM_SERVER_PATH="$<TARGET_FILE:coilsim-server>"
+                           COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
+                           COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases")
+add_dependencies(control_tty_test coilsim-server coilsim)
+gtest_discover_tests(control_tty_test
+  TEST_PREFIX "control."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=175" TIMEOUT 60 LABELS "dds;cli")
+
+add_executable(gesture_client_test gesture_client_test.cc)
+target_link_libraries(gesture_client_test PRIVATE coilsim_dds_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main coilsim_warnings)
+target_compile_definitions(gesture_client_test PRIVATE COILSIM_SERVER_PATH="$<TARGET_FILE:coilsim-server>"
+                           COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
+                           COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases"
+                           COILSIM_GESTURES_DIR="${PROJECT_SOURCE_DIR}/server/gestures")
+add_dependencies(gesture_client_test coilsim-server coilsim)
+gtest_discover_tests(gesture_client_test
+  TEST_PREFIX "gesture."
+  PROPERTIES ENVIRONMENT "COILSIM_TEST_DOMAIN=175" TIMEOUT 60 LABELS "dds;cli")
+
+add_executable(gesture_parser_crosscheck_test gesture_parser_crosscheck_test.cc)
+target_link_libraries(gesture_parser_crosscheck_test PRIVATE coilsim_client coilsim_server GTest::gtest_main
+                      coilsim_warnings)
+target_compile_definitions(gesture_parser_crosscheck_test PRIVATE
+                           COILSIM_GESTURES_DIR="${PROJECT_SOURCE_DIR}/server/gestures")
+gtest_discover_tests(gesture_parser_crosscheck_test TEST_PREFIX "gesture.")
