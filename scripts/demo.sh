@@ -1,17 +1,62 @@
 #!/usr/bin/env bash
-# The demo on built-in defaults: the server in batch mode deploys the
-# built-in case (a 100 mm helical coil into free space) and writes its result.
+# The demo on built-in defaults: the whole system on one machine (loopback).
+#   1. coilsim-server (live) on its built-in phantom, with a session log;
+#   2. coilsim record: the session's topics into an MCAP file;
+#   3. coilsim gesture: a client deploys the first coil over DDS;
+#   4. the server stops (SIGINT); its session log is replayed in lockstep and
+#      must give the live run's final coil bit for bit;
+#   5. coilsim export: the recording as a VTK time series for ParaView;
+#   6. batch runs of the free-space default case and a gesture.
+# Everything it writes goes under BUILD/demo/; the paths are printed at the end.
 set -euo pipefail
 build="${1:-build}"
+bin="$build/bin"
 out="$build/demo"
+domain="${COILSIM_DEMO_DOMAIN:-42}"
+session="demo-$$"
 mkdir -p "$out"
-echo "demo: batch run of the built-in default case"
-"$build/bin/coilsim-server" --batch --result "$out/result.json"
-echo "demo: the same coil with the 3D (framing) shape"
-"$build/bin/coilsim-server" --batch --case server/cases/free-3d.json --result "$out/free-3d.json"
-echo "demo: a gesture (push, pause, pull, rotate, target length)"
-"$build/bin/coilsim-server" --batch --case server/cases/free-helical.json \
-  --gesture server/gestures/push-pause-pull.json --result "$out/gesture.json"
+rm -rf "$out/vtk"
+server_pid=""
+record_pid=""
+cleanup() {
+  [ -n "$record_pid" ] && kill -INT "$record_pid" 2>/dev/null || true
+  [ -n "$server_pid" ] && kill -INT "$server_pid" 2>/dev/null || true
+  wait 2>/dev/null || true
+}
+trap cleanup EXIT
+
+echo "demo: live server on the built-in phantom (domain $domain, session $session)"
+"$bin/coilsim-server" --domain "$domain" --session "$session" --session-log "$out/session.jsonl" \
+  2>"$out/server.log" &
+server_pid=$!
+"$bin/coilsim" record --out "$out/session.mcap" --domain "$domain" --session "$session" >"$out/record.txt" 2>&1 &
+record_pid=$!
+sleep 1
+echo "demo: a gesture client deploys the coil over DDS (the server runs slower than real time"
+echo "      once the coil touches the wall; the gesture follows its simulated time)"
+"$bin/coilsim" gesture server/gestures/deploy-phantom.json --wait-settle 0.3 --domain "$domain" \
+  --session "$session" --client-id demo-gesture
+echo "demo: the last metrics of the session:"
+"$bin/coilsim" monitor --topics metrics --duration 0.5 --domain "$domain" --session "$session" | tail -1 || true
+kill -INT "$record_pid"; wait "$record_pid" || true; record_pid=""
+kill -INT "$server_pid"; wait "$server_pid" || true; server_pid=""
+cat "$out/record.txt"
+tail -2 "$out/server.log"
+
+echo "demo: lockstep replay of the session log"
+"$bin/coilsim-server" --replay "$out/session.jsonl" --result "$out/replay.json"
+echo "demo: the recording as VTK files"
+"$bin/coilsim" export "$out/session.mcap" --out "$out/vtk" --every 5
+
+echo "demo: batch runs: the free-space default case, then a gesture"
+"$bin/coilsim-server" --batch --result "$out/result.json" 2>&1 | tail -2
+"$bin/coilsim-server" --batch --case server/cases/free-helical.json \
+  --gesture server/gestures/push-pause-pull.json --result "$out/gesture.json" 2>&1 | tail -2
+
 echo
-echo "demo: results (final node positions, step times, status):"
-ls -1 "$out"/*.json
+echo "demo: files to open:"
+echo "  $out/session.mcap      the recorded session (MCAP: Foxglove, coilsim replay/export)"
+echo "  $out/session.jsonl     the server's session log (coilsim-server --replay)"
+echo "  $out/replay.json       the lockstep replay (matches_live)"
+echo "  $out/vtk/coil.pvd      the coil over time, with $out/vtk/wall.vtp (ParaView)"
+echo "  $out/result.json, $out/gesture.json   batch results"
