@@ -17,7 +17,9 @@ add_library(coilsim_physics STATIC
   geometry.cc
   wall.cc
   collision.cc
-  contact_response.cc)
+  contact_response.cc
+  metrics.cc
+  fluoro_view.cc)
 target_include_directories(coilsim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(fcl REQUIRED)
 target_link_libraries(coilsim_physics PUBLIC Eigen3::Eigen PRIVATE fcl coilsim_warnings)
