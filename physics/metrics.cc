@@ -254,6 +254,33 @@ SacGeometry BuildSac(const WallMesh& wall, const Vec3& neck_point_m, const Vec3&
   return sac;
 }
 
+SacMorphology MeasureMorphology(const SacGeometry& sac) {
+  SacMorphology m;
+  Vec3 e1, e2;
+  PlaneBasis(sac.neck_normal, &e1, &e2);
+  std::vector<Vec3> dome, neck;
+  for (const Triangle& t : sac.wall) dome.insert(dome.end(), {t.a_m, t.b_m, t.c_m});
+  for (const auto& [p, q] : sac.neck_edges_m) neck.insert(neck.end(), {p, q});
+  for (const Vec3& x : dome) m.dome_height_m = std::max(m.dome_height_m, sac.neck_normal.dot(x - sac.neck_point_m));
+  const auto width = [&](const std::vector<Vec3>& points) {
+    double best = 0.0;
+    for (int k = 0; k < 180; ++k) {
+      const double angle = M_PI * k / 180.0;
+      const Vec3 dir = std::cos(angle) * e1 + std::sin(angle) * e2;
+      double lo = 1e300, hi = -1e300;
+      for (const Vec3& x : points) {
+        lo = std::min(lo, dir.dot(x));
+        hi = std::max(hi, dir.dot(x));
+      }
+      if (!points.empty()) best = std::max(best, hi - lo);
+    }
+    return best;
+  };
+  m.dome_width_m = width(dome);
+  m.neck_width_m = sac.neck_area_m2 > 0.0 ? width(neck) : 0.0;
+  return m;
+}
+
 bool InsideSac(const SacGeometry& sac, const Vec3& p_m) {
   const Vec3& n = sac.neck_normal;
   if (!(n.dot(p_m - sac.neck_point_m) > 0.0)) return false;

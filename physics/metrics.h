@@ -105,6 +105,16 @@ struct SacMetrics {
 
 SacMetrics ComputeMetrics(const SacGeometry& sac, const std::vector<CoilCurve>& coils, const MetricsParams& params);
 
+// Sizes of the sac for coil selection: dome height along the neck normal,
+// dome width (largest extent across the normal, over 180 directions 1 degree
+// apart), neck width (the same over the neck contour).
+struct SacMorphology {
+  double dome_height_m = 0.0;  // m
+  double dome_width_m = 0.0;   // m
+  double neck_width_m = 0.0;   // m, 0 for a closed sac
+};
+SacMorphology MeasureMorphology(const SacGeometry& sac);
+
 // Whether p_m is inside the closed sac (on the sac side and odd ray parity).
 bool InsideSac(const SacGeometry& sac, const Vec3& p_m);
 
