@@ -4,7 +4,9 @@ add_library(coilsim_server STATIC
   case_file.cc
   gesture.cc
   batch.cc
-  wall_builder.cc)
+  wall_builder.cc
+  metrics_report.cc
+  coil_catalogue.cc)
 target_include_directories(coilsim_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_server PUBLIC coilsim_physics coilsim_segmentation nlohmann_json::nlohmann_json
                       PRIVATE coilsim_warnings)
@@ -12,3 +14,8 @@ target_compile_definitions(coilsim_server PUBLIC COILSIM_CASES_DIR="${CMAKE_CURR
 
 add_executable(coilsim-server main.cc)
 target_link_libraries(coilsim-server PRIVATE coilsim_server coilsim_idl coilsim_version coilsim_warnings)
+
+# Coil planning and metrics from the command line (docs/metrics.md).
+target_compile_definitions(coilsim_server PUBLIC COILSIM_CATALOGUE="${CMAKE_CURRENT_SOURCE_DIR}/catalogue/coils.json")
+add_executable(coilsim-plan plan_main.cc)
+target_link_libraries(coilsim-plan PRIVATE coilsim_server coilsim_version coilsim_warnings)

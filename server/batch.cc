@@ -117,9 +117,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
                               {"overflow_steps", data.counters.contact_overflows}};
   result["stick_contact_steps"] = data.counters.stick_contact_steps;
   result["slip_contact_steps"] = data.counters.slip_contact_steps;
-  // Filled by the Metrics issue; null means "not computed".
-  result["cesr"] = nullptr;
-  result["packing_density"] = nullptr;
+  AddMetrics(c, data, options.metrics, &result);  // cesr, cesr_2d, packing_density, neck_coverage (docs/metrics.md)
   result["counters"] = {{"recoveries", data.counters.recoveries},
                         {"factorization_failures", data.counters.factorization_failures},
                         {"non_finite_states", data.counters.non_finite_states},

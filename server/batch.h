@@ -8,12 +8,14 @@
 
 #include "server/case_file.h"
 #include "server/gesture.h"
+#include "server/metrics_report.h"
 
 namespace coilsim::server {
 
 struct BatchOptions {
   bool has_gesture = false;
   std::vector<TimedCommand> gesture;
+  MetricsOptions metrics;  // clinical metrics of the final state (server/metrics_report.h)
 };
 
 // Writes DIR/coil.vtk (the result's final nodes as a VTK legacy polyline, in

@@ -27,7 +27,11 @@ void PrintUsage(FILE* out) {
                "                     resume, reset, next-coil, detach); default: push the coil at the\n"
                "                     case's push speed until fully deployed, then let it settle\n"
                "  --export-dir DIR   also write DIR/coil.vtk (final coil, VTK polyline) and, with a\n"
-               "                     wall, DIR/wall.vtp, for ParaView\n\n"
+               "                     wall, DIR/wall.vtp, for ParaView\n"
+               "  --fluoro-png FILE  also write the simulated fluoroscopic view of the final state (docs/metrics.md)\n"
+               "  --view-lao-deg A   C-arm angle of that view and of cesr_2d: LAO > 0, RAO < 0 (default 0)\n"
+               "  --view-cra-deg B   C-arm angle: CRA > 0, CAU < 0 (default 0)\n"
+               "  --coverage-distance-mm D  CESR coverage distance (default 0.25)\n\n"
                "Cases shipped with the sources: server/cases/*.json\n"
                "Live mode (the real-time DDS loop) is not built yet in this version.\n",
                coilsim::kVersion);
@@ -42,6 +46,7 @@ int Fail(const std::string& message) {
 
 int main(int argc, char** argv) {
   bool batch = false;
+  coilsim::server::MetricsOptions metrics;  // --fluoro-png, --view-*-deg, --coverage-distance-mm
   std::string case_path, result_path, gesture_path, export_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -64,6 +69,12 @@ int main(int argc, char** argv) {
       if (!value(&result_path)) return Fail("--result needs a file");
     } else if (arg == "--gesture") {
       if (!value(&gesture_path)) return Fail("--gesture needs a file");
+    } else if (arg == "--fluoro-png" || arg == "--view-lao-deg" || arg == "--view-cra-deg" ||
+               arg == "--coverage-distance-mm") {
+      std::string v;
+      if (!value(&v)) return Fail(arg + " needs a value");
+      std::string why;
+      if (!coilsim::server::ParseMetricsFlag(arg, v, &metrics, &why)) return Fail(why);
     } else if (arg == "--export-dir") {
       if (!value(&export_dir)) return Fail("--export-dir needs a folder");
     } else {
@@ -84,6 +95,7 @@ int main(int argc, char** argv) {
     return Fail(error);
   }
   coilsim::server::BatchOptions options;
+  options.metrics = metrics;
   if (!gesture_path.empty()) {
     options.has_gesture = true;
     if (!coilsim::server::LoadGesture(gesture_path, &options.gesture, &error)) return Fail(error);
