@@ -124,7 +124,7 @@ TEST(Batch, DefaultPushDeploysAndSettlesIntoTheRestShape) {
   EXPECT_LT(r["rest_shape_rms_m"].get<double>(), 0.01 * 0.006);
   EXPECT_TRUE(r["max_wall_penetration_m"].is_null());
   for (const char* key : {"steps", "sim_time_s", "nodes_m", "step_time_ms", "contacts_max", "max_self_penetration_m",
-                          "cesr", "packing_density", "status"}) {
+                          "cesr", "cesr_2d", "packing_density", "neck_coverage", "status"}) {
     EXPECT_TRUE(r.contains(key)) << key;
   }
 }
