@@ -13,4 +13,7 @@ coilsim_physics_test(deployment_test)
 coilsim_physics_test(catheter_test)
 coilsim_physics_test(contact_solver_test)
 coilsim_physics_test(geometry_test)
-coilsim_physics_test(metrics_test)
+# Prefixed so that `ctest -R metrics` selects the metrics tests.
+add_executable(metrics_test metrics_test.cc)
+target_link_libraries(metrics_test PRIVATE coilsim_physics GTest::gtest_main coilsim_warnings)
+gtest_discover_tests(metrics_test TEST_PREFIX "metrics." DISCOVERY_TIMEOUT 30)
