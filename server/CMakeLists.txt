@@ -15,7 +15,7 @@ target_link_libraries(coilsim_server PUBLIC coilsim_physics coilsim_segmentation
 target_compile_definitions(coilsim_server PUBLIC COILSIM_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 
 # The live loop: the only code of the server that talks DDS.
-add_library(coilsim_live STATIC live_server.cc)
+add_library(coilsim_live STATIC live_server.cc live_metrics.cc)
 target_link_libraries(coilsim_live PUBLIC coilsim_server coilsim_idl PRIVATE coilsim_version coilsim_warnings)
 
 add_executable(coilsim-server main.cc)

@@ -7,6 +7,7 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 #include <unordered_map>
@@ -20,6 +21,8 @@
 #include "coilsim/version.h"
 #include "physics/step.h"
 #include "server/command_gate.h"
+#include "server/live_metrics.h"
+#include "server/metrics_report.h"
 #include "server/session_log.h"
 
 namespace coilsim::server {
@@ -216,7 +219,8 @@ class LiveLoop {
             },
             [this](const fdds::LivelinessChangedStatus& status) {
               inbox_.Push(LivelinessChange{status.last_publication_handle, status.alive_count_change});
-            }) {
+            }),
+        metrics_worker_(c) {
     const double k = std::floor(1.0 / (options.state_rate_hz * h_));
     publish_every_ = std::max<int64_t>(1, static_cast<int64_t>(k));
     step_times_s_.reserve(static_cast<size_t>(std::max(16.0, 2.0 / (options.metrics_rate_hz * h_))));
@@ -462,14 +466,21 @@ class LiveLoop {
       median_s = *mid;
       last_median_s_ = median_s;
     }
-    const double nan = std::numeric_limits<double>::quiet_NaN();
+    // Clinical metrics: the latest the worker finished (NaN before the first
+    // one, and always without a sac); a new computation starts on the
+    // current coils at most every 0.5 s.
+    if (metrics_worker_.enabled() && Seconds(now - last_metrics_post_) >= 0.5 && !metrics_worker_.Busy()) {
+      metrics_worker_.Post(DeployedCoils(c_.model, data_));
+      last_metrics_post_ = now;
+    }
+    const MetricsWorker::Result clinical = metrics_worker_.Latest();
     metrics_.session(options_.session);
     metrics_.step(static_cast<uint64_t>(data_.step));
     metrics_.sim_time_s(data_.time_s);
-    metrics_.cesr(nan);  // computed by the metrics issue; NaN means "not computed"
-    metrics_.cesr_2d(nan);
-    metrics_.packing_density(nan);
-    metrics_.neck_coverage(nan);
+    metrics_.cesr(clinical.cesr);
+    metrics_.cesr_2d(clinical.cesr_2d);
+    metrics_.packing_density(clinical.packing_density);
+    metrics_.neck_coverage(clinical.neck_coverage);
     metrics_.real_time_factor(wall_s > 0.0 ? (data_.time_s - metrics_sim_time_s_) / wall_s : 0.0);
     metrics_.step_time_median_s(median_s);
     metrics_.step_time_max_s(period_max_s_);
@@ -504,7 +515,8 @@ class LiveLoop {
   MetricsWriter metrics_writer_;
   SceneWriter scene_writer_;
   EventWriter event_writer_;
-  CommandReader command_reader_;  // last: its callbacks use the members above
+  CommandReader command_reader_;  // its callbacks use the members above
+  MetricsWorker metrics_worker_;
 
   std::vector<QueuedCommand> commands_;
   std::vector<LivelinessChange> changes_;
@@ -524,7 +536,7 @@ class LiveLoop {
   double last_rtf_ = 0.0;             // 1
   double metrics_sim_time_s_ = 0.0;   // s
   int64_t overruns_ = 0, lag_resets_ = 0, applied_ = 0, rejected_ = 0;
-  Clock::time_point last_metrics_, last_status_, last_state_wall_, last_lag_notice_;
+  Clock::time_point last_metrics_, last_status_, last_state_wall_, last_lag_notice_, last_metrics_post_;
 };
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "coilsim/msg/coil_statePubSubTypes.h"
 #include "coilsim/msg/commandPubSubTypes.h"
 #include "coilsim/msg/eventPubSubTypes.h"
+#include "coilsim/msg/metricsPubSubTypes.h"
 #include "coilsim/msg/scenePubSubTypes.h"
 #include "test_env.h"
 
@@ -386,6 +387,50 @@ TEST_F(LiveServerTest, InstructorTakesControlAndTheOperatorIsTold) {
   EXPECT_NE(told->text().find("teacher"), std::string::npos) << told->text();
   EXPECT_EQ(op.Send(msg::COMMAND_PUSH_SPEED, 0.01)->reason(), msg::REASON_NOT_IN_CONTROL);
   EXPECT_TRUE(teacher.Send(msg::COMMAND_PAUSE)->accepted());
+}
+
+// The metrics topic carries the clinical metrics of the live coil: after a
+// push of L into the closed sphere (every deployed millimetre is inside the
+// sac), the packing density is pi (d/2)^2 L / V_sac.
+TEST_F(LiveServerTest, MetricsTopicCarriesThePackingDensityOfTheLiveCoil) {
+  StartServer("sphere-3d");
+  TestClient client(session_, "operator");
+  ASSERT_TRUE(client.WaitServer());
+  dds::Node node(TestDomain(kDefaultDomain), session_, dds::ParticipantOptions{});
+  std::mutex mutex;
+  std::vector<msg::Metrics> metrics;
+  dds::Reader<msg::Metrics, msg::MetricsPubSubType> reader(&node, dds::kMetricsTopic, dds::TopicKind::kMetrics,
+                                                           [&](const msg::Metrics& m, const auto&) {
+                                                             std::lock_guard<std::mutex> lock(mutex);
+                                                             metrics.push_back(m);
+                                                           });
+  ASSERT_TRUE(reader.matched().WaitFor(1, milliseconds(5000)));
+  ASSERT_TRUE(client.Send(msg::COMMAND_REQUEST_CONTROL, 1)->accepted());
+  ASSERT_TRUE(client.Send(msg::COMMAND_TARGET_LENGTH, 0.003)->accepted());  // 3 mm, then the feed stops
+  const auto deadline = Clock::now() + milliseconds(20000);
+  while (Clock::now() < deadline && (!client.Latest() || client.Latest()->deployed_m < 0.003 - 1e-9)) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_NEAR(client.Latest()->deployed_m, 0.003, 1e-9);
+  const double stopped_at_s = client.Latest()->sim_time_s;
+  // Metrics computed on a snapshot taken after the feed stopped.
+  std::optional<msg::Metrics> settled;
+  while (Clock::now() < deadline && !settled) {
+    std::this_thread::sleep_for(milliseconds(50));
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& m : metrics) {
+      if (m.sim_time_s() > stopped_at_s + 1.0 && std::isfinite(m.packing_density())) settled = m;
+    }
+  }
+  ASSERT_TRUE(settled) << "no finite metrics after the feed stopped";
+  const double r_m = 3e-3, d_m = 0.254e-3;
+  // The icosphere (s = 4) is inscribed: its volume is 0.22 % below the sphere's.
+  const double v_sac = 4.0 / 3.0 * M_PI * r_m * r_m * r_m * (1.0 - 0.0022);
+  const double expected = M_PI * 0.25 * d_m * d_m * 0.003 / v_sac;
+  EXPECT_NEAR(settled->packing_density(), expected, 0.01 * expected);
+  EXPECT_GE(settled->cesr(), 0.0);
+  EXPECT_LE(settled->cesr(), 1.0);
+  EXPECT_TRUE(std::isnan(settled->neck_coverage()));  // a closed sac has no neck area
 }
 
 // The session log of a live run, replayed in lockstep, reproduces the final
