@@ -5,7 +5,9 @@
 #   3. coilsim gesture: a client deploys the first coil over DDS;
 #   4. the server stops (SIGINT); its session log is replayed in lockstep and
 #      must give the live run's final coil bit for bit;
-#   5. coilsim export: the recording as a VTK time series for ParaView;
+#   5. the clinical metrics of the final coil and its simulated fluoroscopic
+#      view (coilsim-plan metrics); coilsim export: the recording as a VTK
+#      time series for ParaView;
 #   6. batch runs of the free-space default case and a gesture.
 # Everything it writes goes under BUILD/demo/; the paths are printed at the end.
 set -euo pipefail
@@ -45,6 +47,10 @@ tail -2 "$out/server.log"
 
 echo "demo: lockstep replay of the session log"
 "$bin/coilsim-server" --replay "$out/session.jsonl" --result "$out/replay.json"
+echo "demo: clinical metrics of the final coil and the simulated fluoroscopic view"
+"$bin/coilsim-plan" metrics --case server/cases/phantom-sphere.json --result "$out/replay.json" \
+  --fluoro-png "$out/fluoro.png" >"$out/metrics.json"
+grep -E '"(cesr|cesr_2d|packing_density|neck_coverage)"' "$out/metrics.json" | tr -d ' ,' | sed 's/^/  /' || true
 echo "demo: the recording as VTK files"
 "$bin/coilsim" export "$out/session.mcap" --out "$out/vtk" --every 5
 
@@ -59,4 +65,5 @@ echo "  $out/session.mcap      the recorded session (MCAP: Foxglove, coilsim rep
 echo "  $out/session.jsonl     the server's session log (coilsim-server --replay)"
 echo "  $out/replay.json       the lockstep replay (matches_live)"
 echo "  $out/vtk/coil.pvd      the coil over time, with $out/vtk/wall.vtp (ParaView)"
+echo "  $out/fluoro.png        the simulated fluoroscopic view (front), $out/metrics.json its metrics"
 echo "  $out/result.json, $out/gesture.json   batch results"
