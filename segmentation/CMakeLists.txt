@@ -8,20 +8,22 @@ find_package(VTK 9 REQUIRED COMPONENTS
   CommonExecutionModel  # vtkAlgorithm, vtkExecutive
   FiltersCore           # vtkTriangleFilter, vtkCleanPolyData, vtkFlyingEdges3D, vtkQuadricDecimation
   IOGeometry            # vtkSTLReader/Writer, vtkOBJReader/Writer
+  IOImage               # vtkMetaImageReader/Writer, vtkNrrdReader, vtkNIFTIImageReader, vtkDICOMImageReader
   IOPLY                 # vtkPLYReader/Writer
-  IOXML)                # vtkXMLPolyDataReader/Writer
+  IOXML)                # vtkXMLPolyDataReader/Writer, vtkXMLImageDataReader
 
 add_library(coilsim_segmentation STATIC
   segmentation.cc
   mesh_check.cc
   mesh_io.cc
-  phantom_mesh.cc)
+  phantom_mesh.cc
+  volume_io.cc)
 target_include_directories(coilsim_segmentation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_segmentation
   PUBLIC Eigen3::Eigen
   PRIVATE coilsim_warnings
           VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
-          VTK::FiltersCore VTK::IOGeometry VTK::IOPLY VTK::IOXML)
+          VTK::FiltersCore VTK::IOGeometry VTK::IOImage VTK::IOPLY VTK::IOXML)
 
 add_executable(coilsim-segment coilsim_segment_main.cc)
 target_link_libraries(coilsim-segment PRIVATE coilsim_segmentation coilsim_version coilsim_warnings)
