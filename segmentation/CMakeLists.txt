@@ -17,7 +17,10 @@ add_library(coilsim_segmentation STATIC
   mesh_check.cc
   mesh_io.cc
   phantom_mesh.cc
-  volume_io.cc)
+  volume_io.cc
+  region.cc
+  iso_surface.cc
+  mesh_distance.cc)
 target_include_directories(coilsim_segmentation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_segmentation
   PUBLIC Eigen3::Eigen

@@ -126,7 +126,7 @@ bool SelectRegion(const Volume& volume, std::optional<double> threshold, const s
           if ((q.array() < 0).any() || (q.array() >= volume.size.array()).any()) continue;
           const std::size_t at = volume.Linear(q[0], q[1], q[2]);
           const double d2 = (q.cast<double>() - ijk).squaredNorm();
-          if (above[at] && d2 < best) {
+          if (above[at] && d2 <= 4.0 && d2 < best) {
             best = d2;
             start = at;
           }
