@@ -20,7 +20,10 @@ add_library(coilsim_segmentation STATIC
   volume_io.cc
   region.cc
   iso_surface.cc
-  mesh_distance.cc)
+  mesh_distance.cc
+  image_filter.cc
+  phantom_shape.cc
+  phantom_volume.cc)
 target_include_directories(coilsim_segmentation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_segmentation
   PUBLIC Eigen3::Eigen
