@@ -23,7 +23,8 @@ add_library(coilsim_segmentation STATIC
   mesh_distance.cc
   image_filter.cc
   phantom_shape.cc
-  phantom_volume.cc)
+  phantom_volume.cc
+  active_surface.cc)
 target_include_directories(coilsim_segmentation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_segmentation
   PUBLIC Eigen3::Eigen
