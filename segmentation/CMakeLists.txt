@@ -24,7 +24,8 @@ add_library(coilsim_segmentation STATIC
   image_filter.cc
   phantom_shape.cc
   phantom_volume.cc
-  active_surface.cc)
+  active_surface.cc
+  sac.cc)
 target_include_directories(coilsim_segmentation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(coilsim_segmentation
   PUBLIC Eigen3::Eigen

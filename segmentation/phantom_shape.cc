@@ -125,6 +125,13 @@ NeckPlane PhantomNeckPlane(const PhantomShape& shape) {
   return neck;
 }
 
+NeckPlane PhantomSacPlane(const PhantomShape& shape) {
+  NeckPlane plane;
+  plane.normal = Vector3d::UnitZ();
+  plane.point_m = Vector3d(0.0, 0.0, shape.vessel_radius_m + 0.25e-3);
+  return plane;
+}
+
 double PhantomSacVolume(const PhantomShape& shape, const NeckPlane& neck, double h) {
   // Bounding box of the sac side: the sac's box (with the bleb), cut at the plane.
   Vector3d lo = shape.sac_center_m - shape.sac_semi_axes_m, hi = shape.sac_center_m + shape.sac_semi_axes_m;

@@ -48,6 +48,11 @@ PhantomShape MakePhantomShape(PhantomKind kind);
 // the arc-length mean height of the sharp vessel-sac intersection curve.
 NeckPlane PhantomNeckPlane(const PhantomShape& shape);
 
+// The plane that isolates the sac in the tests and the phantom files: normal
+// +z, 0.25 mm above the vessel's top line z = R (the neck plane above lies
+// below that line and so also crosses the parent vessel along its length).
+NeckPlane PhantomSacPlane(const PhantomShape& shape);
+
 // The volume (m^3) of the lumen on the sac side of `neck`: midpoint rule on a
 // grid of step step_m with the indicator smoothed as clamp(1/2 - d / step, 0, 1)
 // (second-order accurate for a distance function: ~1e-4 relative at 0.04 mm).
