@@ -33,5 +33,6 @@ target_link_libraries(coilsim_segmentation
           VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
           VTK::FiltersCore VTK::IOGeometry VTK::IOImage VTK::IOPLY VTK::IOXML)
 
-add_executable(coilsim-segment coilsim_segment_main.cc)
-target_link_libraries(coilsim-segment PRIVATE coilsim_segmentation coilsim_version coilsim_warnings)
+add_executable(coilsim-segment coilsim_segment_main.cc run_command.cc phantom_command.cc)
+target_link_libraries(coilsim-segment PRIVATE coilsim_segmentation coilsim_version coilsim_warnings
+                      nlohmann_json::nlohmann_json)

@@ -154,6 +154,29 @@ bool SelectRegion(const Volume& volume, std::optional<double> threshold, const s
   const int keep = labels[start];
   mask->assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) (*mask)[i] = labels[i] == keep;
+  // Fill the cavities: the voxels outside the region that the outside (the
+  // 6-connected background reached from the grid's faces) does not reach, so
+  // that the region has one boundary surface.
+  {
+    std::vector<std::uint8_t> outside(n, 0);
+    std::vector<std::uint8_t> background(n);
+    for (std::size_t i = 0; i < n; ++i) background[i] = !(*mask)[i];
+    std::vector<int> reach(n, 0);
+    const Eigen::Vector3i& d = volume.size;
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i) {
+          const bool face = i == 0 || j == 0 || k == 0 || i == d[0] - 1 || j == d[1] - 1 || k == d[2] - 1;
+          const std::size_t at = volume.Linear(i, j, k);
+          if (face && background[at] && reach[at] == 0) Fill(volume, background, at, 1, &reach, &stack);
+        }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (background[i] && reach[i] == 0) {
+        (*mask)[i] = 1;
+        ++s.filled_count;
+      }
+    }
+  }
   s.seed_voxel = Eigen::Vector3i(static_cast<int>(start % volume.size[0]),
                                  static_cast<int>((start / volume.size[0]) % volume.size[1]),
                                  static_cast<int>(start / (static_cast<std::size_t>(volume.size[0]) * volume.size[1])));
@@ -164,9 +187,10 @@ bool SelectRegion(const Volume& volume, std::optional<double> threshold, const s
 Volume RegionImage(const Volume& volume, const std::vector<std::uint8_t>& mask, double threshold) {
   Volume out = volume;
   const auto [lo, hi] = std::minmax_element(volume.values.begin(), volume.values.end());
-  const float below = static_cast<float>(threshold - 1e-3 * std::max(1e-12, static_cast<double>(*hi - *lo)));
+  const double margin = 1e-3 * std::max(1e-12, static_cast<double>(*hi - *lo));
+  const float below = static_cast<float>(threshold - margin), above = static_cast<float>(threshold + margin);
   for (std::size_t i = 0; i < out.values.size(); ++i) {
-    if (!mask[i]) out.values[i] = std::min(out.values[i], below);
+    out.values[i] = mask[i] ? std::max(out.values[i], above) : std::min(out.values[i], below);
   }
   return out;
 }

@@ -35,20 +35,24 @@ struct RegionStats {
   double threshold = 0.0;          // intensity, the level used (given or Otsu)
   bool threshold_from_otsu = false;
   std::int64_t above_count = 0;    // voxels >= threshold
-  std::int64_t region_count = 0;   // voxels in the kept component
+  std::int64_t region_count = 0;   // voxels in the kept component (before filling)
+  std::int64_t filled_count = 0;   // cavity voxels added (enclosed by the component, unreachable from outside)
   int component_count = 0;         // 6-connected components above threshold (0 when a seed is given)
   Eigen::Vector3i seed_voxel = Eigen::Vector3i::Constant(-1);  // voxel the region grew from
 };
 
 // mask[i] = 1 for the voxels of the region, 0 elsewhere (volume.values order).
+// Cavities (below-threshold voxels enclosed by the region) are filled, so the
+// region has a single boundary surface.
 // With seed_m, the voxel containing the seed must be above the threshold, or
 // one within 2 voxels of it is used; otherwise false (with the reason).
 bool SelectRegion(const Volume& volume, std::optional<double> threshold, const std::optional<Eigen::Vector3d>& seed_m,
                   std::vector<std::uint8_t>* mask, RegionStats* stats, std::string* error);
 
 // A copy of `volume` in which the samples outside the region are lowered to at
-// most `threshold - margin` (margin = 1e-3 of the intensity range), so that an
-// iso-surface at the threshold bounds the region only (other bright
+// most `threshold - margin` and those inside (filled cavities) raised to at
+// least `threshold + margin` (margin = 1e-3 of the intensity range), so that
+// an iso-surface at the threshold bounds exactly the region (other bright
 // structures touching it diagonally are cut off).
 Volume RegionImage(const Volume& volume, const std::vector<std::uint8_t>& mask, double threshold);
 

@@ -1,15 +1,19 @@
 #pragma once
 // Sac isolation at the neck plane and sac morphology (pure Eigen).
 //
-// The wall is clipped by the plane (triangles crossing it are split at the
-// edge crossings); of the parts on the sac side (normal points into the sac),
-// the connected part whose cut passes nearest to the plane's point is the sac.
-// Its boundary must be ONE closed loop, the neck contour: a plane that also
-// cuts the parent vessel gives more loops (or a part that runs away along the
-// vessel) and is refused with a message. For a sidewall aneurysm this means
-// the plane sits just above the parent vessel's top line, across the ostium.
-// The closed sac is the sac wall plus the neck cap, a fan from the contour's
-// centroid (exact for a star-shaped contour, which a neck cross-section is).
+// The wall is clipped to the sac side of the plane (the normal points into
+// the sac) and, when sac_radius_m > 0, to the "sac ball" of that radius
+// around the plane's point (triangles crossing either surface are split at
+// the edge crossings). The connected part holding the plane cut nearest to the
+// plane's point is the sac. Its boundary is the neck loop on the plane plus,
+// where vessels leave the sac ball (branches arising from or touching the
+// sac), outlet loops on the sphere; their stumps inside the ball count into
+// the sac. A plane that also crosses the parent vessel inside the ball gives
+// a second plane loop, or a loop running from the plane onto the sphere, and
+// is refused with a message. For a sidewall aneurysm the plane sits just
+// above the parent vessel's top line, across the ostium.
+// The closed sac is the sac wall plus a cap on each loop, a fan from the
+// loop's centroid (exact on the plane for a star-shaped neck contour).
 #include <string>
 #include <vector>
 
@@ -40,15 +44,13 @@ struct SacResult {
   TriMesh wall;                    // open sac wall, oriented as the input (normals out of the lumen)
   TriMesh closed_sac;              // wall + neck cap: closed, outward
   MatX3d neck_contour_m;           // #C by 3, m, the neck loop in order
+  int outlet_count = 0;            // loops on the sac ball (vessels leaving it), capped too
   SacMorphology morphology;
 };
 
-// False (with a reason) for an empty wall, a plane that misses it, a cut
-// that does not give one neck loop, or (max_neck_radius_m > 0) a neck contour
-// reaching farther than max_neck_radius_m from the plane's point: a plane that
-// crosses the parent vessel lengthwise gives ONE long loop around the vessel's
-// top strip and the sac, and only this check catches it.
-bool IsolateSac(const TriMesh& wall, const NeckPlane& neck, double max_neck_radius_m, SacResult* out,
+// False (with a reason) for an empty wall, a plane that misses it (within
+// the ball), or a cut that does not give one neck loop on the plane.
+bool IsolateSac(const TriMesh& wall, const NeckPlane& neck, double sac_radius_m, SacResult* out,
                 std::string* error);
 
 }  // namespace coilsim::segmentation

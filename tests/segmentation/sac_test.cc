@@ -90,7 +90,7 @@ TEST(Sac, SidewallPhantomVolume) {
   EXPECT_TRUE(CheckMesh(refined_sac.closed_sac).IsClosedOutwardWall());
 
   // The neck plane at the neck curve's mean height crosses the parent vessel
-  // along its length: refused by the 5 mm neck radius limit.
+  // along its length: inside the 5 mm sac ball that cut runs onto the sphere, refused.
   SacResult bad;
   EXPECT_FALSE(IsolateSac(exact, PhantomNeckPlane(shape), 5e-3, &bad, &error));
   std::printf("mean-height neck plane: %s\n", error.c_str());
