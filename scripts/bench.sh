@@ -9,4 +9,8 @@ echo "bench: contact steps in the sphere case (deploys the coil first: several m
 "$build/bin/coilsim_contact_bench" --benchmark_out="$build/bench/contacts.json" --benchmark_out_format=json
 echo "bench: live server (loop rate with 0 and 10 subscribers, deadman latency: about 40 s)"
 "$build/bin/coilsim_live_bench" | tee "$build/bench/live.json"
-echo "bench: JSON in $build/bench/physics.json, contacts.json and live.json"
+echo "bench: segmentation of the 256^3 aneurism.vti, end to end and per stage (skipped when the data is absent)"
+if [ -e ../shared/data/volumes/aneurism.vti ]; then
+  "$build/bin/coilsim_segment_bench" | tee "$build/bench/segment.txt"
+fi
+echo "bench: JSON in $build/bench/physics.json, contacts.json and live.json; segment.txt"

@@ -15,3 +15,8 @@ target_compile_definitions(coilsim_live_bench PRIVATE COILSIM_SERVER_PATH="$<TAR
                            COILSIM_CLI_PATH="$<TARGET_FILE:coilsim>"
                            COILSIM_CASES_DIR="${PROJECT_SOURCE_DIR}/server/cases")
 add_dependencies(coilsim_live_bench coilsim-server coilsim)
+
+# Segmentation of the 256^3 aneurism.vti, end to end and per stage (`make bench` only).
+add_executable(coilsim_segment_bench segment_bench.cc)
+target_link_libraries(coilsim_segment_bench PRIVATE coilsim_segmentation coilsim_warnings)
+target_compile_definitions(coilsim_segment_bench PRIVATE COILSIM_SHARED_DIR="${COILSIM_SHARED_DIR}")
