@@ -30,6 +30,7 @@ void PrintUsage(FILE* out) {
                "                        DIR/morphology.json (sac_volume_mm3, wall_area_mm2, neck_diameter_mm,\n"
                "                        dome_height_mm, max_width_mm, aspect_ratio, neck contour, wall checks,\n"
                "                        timings); without a neck plane only wall.stl and morphology.json\n"
+               "  --format F            mesh files as stl (default), obj, ply or vtp (wall.F, sac.F, sac_wall.F)\n"
                "  --spacing-mm S        voxel size for volumes that do not record it (e.g. aneurism.vti)\n"
                "  --crop i0,j0,k0,i1,j1,k1  keep this voxel index box (corners included)\n"
                "  --threshold T         intensity threshold of the lumen (default: Otsu's threshold)\n"

@@ -18,6 +18,7 @@
 
 #include "segmentation/mesh_check.h"
 #include "segmentation/mesh_io.h"
+#include "segmentation/phantom_shape.h"
 
 namespace coilsim::segmentation {
 namespace {
@@ -77,21 +78,6 @@ void Subdivide(std::vector<Vector3d>* vertices, std::vector<Eigen::Vector3i>* fa
     finer.emplace_back(ab, bc, ca);
   }
   faces->swap(finer);
-}
-
-// Signed distance (mm) to a cylinder of radius r along x, capped at |x| = half_length.
-double CappedCylinderDistance(const Vector3d& p, double r, double half_length) {
-  const double radial = std::hypot(p.y(), p.z()) - r;
-  const double axial = std::abs(p.x()) - half_length;
-  const double outside = std::hypot(std::max(radial, 0.0), std::max(axial, 0.0));
-  return outside + std::min(std::max(radial, axial), 0.0);
-}
-
-// Polynomial smooth minimum (C1): equals min(a, b) when |a - b| >= k.
-double SmoothMin(double a, double b, double k) {
-  if (k <= 0.0) return std::min(a, b);
-  const double h = std::max(k - std::abs(a - b), 0.0) / k;
-  return std::min(a, b) - 0.25 * h * h * k;
 }
 
 bool Positive(double x) { return std::isfinite(x) && x > 0.0; }

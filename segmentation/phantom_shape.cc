@@ -8,6 +8,16 @@ namespace {
 
 using Eigen::Vector3d;
 
+double EllipsoidDistance(const Vector3d& q, const Vector3d& axes) {
+  if (axes.x() == axes.y() && axes.y() == axes.z()) return q.norm() - axes.x();
+  const double k0 = q.cwiseQuotient(axes).norm();
+  const double k1 = q.cwiseQuotient(axes.cwiseProduct(axes)).norm();
+  if (k1 <= 0.0) return -axes.minCoeff();
+  return k0 * (k0 - 1.0) / k1;
+}
+
+}  // namespace
+
 double CappedCylinderDistance(const Vector3d& p, double r, double half_length) {
   const double radial = std::hypot(p.y(), p.z()) - r;
   const double axial = std::abs(p.x()) - half_length;
@@ -20,16 +30,6 @@ double SmoothMin(double a, double b, double k) {
   const double h = std::max(k - std::abs(a - b), 0.0) / k;
   return std::min(a, b) - 0.25 * h * h * k;
 }
-
-double EllipsoidDistance(const Vector3d& q, const Vector3d& axes) {
-  if (axes.x() == axes.y() && axes.y() == axes.z()) return q.norm() - axes.x();
-  const double k0 = q.cwiseQuotient(axes).norm();
-  const double k1 = q.cwiseQuotient(axes.cwiseProduct(axes)).norm();
-  if (k1 <= 0.0) return -axes.minCoeff();
-  return k0 * (k0 - 1.0) / k1;
-}
-
-}  // namespace
 
 bool ParsePhantomKind(const std::string& name, PhantomKind* kind) {
   if (name == "sidewall") *kind = PhantomKind::kSidewall;
@@ -104,7 +104,7 @@ NeckPlane PhantomNeckPlane(const PhantomShape& shape) {
   const double t_max = t_lo;
   const int samples = 4000;
   double length = 0.0, z_sum = 0.0;
-  Vector3d previous;
+  Vector3d previous = Vector3d::Zero();
   for (int i = 0; i <= samples; ++i) {
     const double t = -t_max + 2.0 * t_max * i / samples;
     const double y = r * std::sin(t), z = r * std::cos(t);

@@ -19,6 +19,12 @@
 
 namespace coilsim::segmentation {
 
+// The two building blocks, shared with phantom_mesh.cc (lengths in any one unit):
+// the signed distance to a cylinder of radius r along x capped at |x| = half_length,
+// and the polynomial smooth minimum (C1; equals min(a, b) when |a - b| >= k; k <= 0: min).
+double CappedCylinderDistance(const Eigen::Vector3d& p, double r, double half_length);
+double SmoothMin(double a, double b, double k);
+
 enum class PhantomKind { kSidewall, kLobulated, kEllipsoidal, kWideNeck };
 
 // "sidewall", "lobulated", "ellipsoidal", "wide-neck"; false for anything else.

@@ -158,20 +158,19 @@ bool SelectRegion(const Volume& volume, std::optional<double> threshold, const s
   // 6-connected background reached from the grid's faces) does not reach, so
   // that the region has one boundary surface.
   {
-    std::vector<std::uint8_t> outside(n, 0);
     std::vector<std::uint8_t> background(n);
     for (std::size_t i = 0; i < n; ++i) background[i] = !(*mask)[i];
-    std::vector<int> reach(n, 0);
+    std::fill(labels.begin(), labels.end(), 0);  // reused: 1 = background reached from outside
     const Eigen::Vector3i& d = volume.size;
     for (int k = 0; k < d[2]; ++k)
       for (int j = 0; j < d[1]; ++j)
         for (int i = 0; i < d[0]; ++i) {
           const bool face = i == 0 || j == 0 || k == 0 || i == d[0] - 1 || j == d[1] - 1 || k == d[2] - 1;
           const std::size_t at = volume.Linear(i, j, k);
-          if (face && background[at] && reach[at] == 0) Fill(volume, background, at, 1, &reach, &stack);
+          if (face && background[at] && labels[at] == 0) Fill(volume, background, at, 1, &labels, &stack);
         }
     for (std::size_t i = 0; i < n; ++i) {
-      if (background[i] && reach[i] == 0) {
+      if (background[i] && labels[i] == 0) {
         (*mask)[i] = 1;
         ++s.filled_count;
       }

@@ -33,11 +33,15 @@ int RunCommand(int argc, char** argv) {
   if (!args.Parse(argc, argv, 2,
                   {"input", "out", "threshold", "seed", "neck-point", "neck-normal", "neck-p1", "neck-p2", "neck-p3",
                    "sac-radius-mm", "spacing-mm", "crop", "lambda", "step", "iterations", "smoothing-voxels",
-                   "refine"},
+                   "refine", "format"},
                   &error)) {
     return Usage(error);
   }
   if (!args.Has("input") || !args.Has("out")) return Usage("--input VOLUME and --out DIR are required");
+  const std::string format = args.String("format", "stl");
+  if (format != "stl" && format != "obj" && format != "ply" && format != "vtp") {
+    return Usage("--format takes stl, obj, ply or vtp");
+  }
   PipelineParams params;
   VolumeReadOptions read;
   double spacing_mm = 0.0, threshold = 0.0, sac_radius_mm = 1e3 * params.sac_radius_m;
@@ -115,9 +119,10 @@ int RunCommand(int argc, char** argv) {
   const std::filesystem::path dir = args.String("out");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (!WriteMesh((dir / "wall.stl").string(), result.wall, 1e-3, &error) ||
-      (result.has_sac && (!WriteMesh((dir / "sac.stl").string(), result.sac.closed_sac, 1e-3, &error) ||
-                          !WriteMesh((dir / "sac_wall.stl").string(), result.sac.wall, 1e-3, &error)))) {
+  const std::string ext = "." + format;
+  if (!WriteMesh((dir / ("wall" + ext)).string(), result.wall, 1e-3, &error) ||
+      (result.has_sac && (!WriteMesh((dir / ("sac" + ext)).string(), result.sac.closed_sac, 1e-3, &error) ||
+                          !WriteMesh((dir / ("sac_wall" + ext)).string(), result.sac.wall, 1e-3, &error)))) {
     std::fprintf(stderr, "coilsim-segment run: %s\n", error.c_str());
     return 1;
   }

@@ -28,3 +28,8 @@ set_tests_properties(segmentation.cli_run PROPERTIES FIXTURES_REQUIRED segment_p
 add_test(NAME segmentation.cli_run_bad_input COMMAND coilsim-segment run --input ${_phantom_dir}/missing.mha
          --out ${CMAKE_CURRENT_BINARY_DIR}/cli_bad)
 set_tests_properties(segmentation.cli_run_bad_input PROPERTIES WILL_FAIL TRUE)
+add_test(NAME segmentation.cli_run_three_points COMMAND coilsim-segment run --input ${_phantom_dir}/volume.mha
+         --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run3 --seed 0,0,4.236 --neck-p1 1,0,2.25 --neck-p2 0,1,2.25
+         --neck-p3 -1,-1,2.25 --iterations 10)
+set_tests_properties(segmentation.cli_run_three_points PROPERTIES FIXTURES_REQUIRED segment_phantom
+                     PASS_REGULAR_EXPRESSION "sac volume")
