@@ -247,6 +247,115 @@ bool MetaImageSizeCheck(const std::string& path, std::size_t voxel_count, std::s
   return true;
 }
 
+
+// A DICOM series, slice by slice. vtkDICOMImageReader 9.1 on a folder
+// reports a wrong geometry (checked on a hand-written series, see
+// volume_io_test.cc): origin 0, the two PixelSpacing values swapped (the
+// first is the spacing between rows, i.e. along j), rows stored bottom-up
+// (FileLowerLeft off) and slices not ordered along the slice normal. So each
+// file is read on its own with it (pixels, ImagePositionPatient,
+// ImageOrientationPatient, PixelSpacing), the rows are put back in file
+// order, and the slices are sorted along the normal row x column.
+bool ReadDicomSeries(const std::string& dir, Volume* out, std::string* why) {
+  struct Slice {
+    double position;  // mm, IPP . normal
+    Vector3d ipp;
+    std::vector<float> pixels;  // file order: column fastest, first row first
+  };
+  std::vector<Slice> slices;
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.is_regular_file(ec)) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  int cols = 0, rows = 0;
+  Vector3d row_dir = Vector3d::Zero(), col_dir = Vector3d::Zero(), normal = Vector3d::Zero();
+  double spacing_col = 0.0, spacing_row = 0.0;
+  for (const fs::path& file : files) {
+    vtkNew<vtkDICOMImageReader> reader;
+    if (!reader->CanReadFile(file.string().c_str())) continue;
+    reader->SetFileName(file.string().c_str());
+    VtkMessages messages;
+    messages.Watch(reader);
+    reader->Update();
+    if (messages.has_error()) {
+      *why = file.filename().string() + ": " + messages.first_error();
+      return false;
+    }
+    vtkImageData* image = reader->GetOutput();
+    int dims[3];
+    image->GetDimensions(dims);
+    if (dims[2] != 1 || image->GetNumberOfScalarComponents() != 1 || image->GetNumberOfPoints() == 0) {
+      *why = file.filename().string() + ": not a single-frame grey-level image";
+      return false;
+    }
+    const float* iop = reader->GetImageOrientationPatient();
+    const float* ipp = reader->GetImagePositionPatient();
+    const Vector3d r(iop[0], iop[1], iop[2]), c(iop[3], iop[4], iop[5]);
+    double sp[3];
+    image->GetSpacing(sp);
+    if (slices.empty()) {
+      cols = dims[0];
+      rows = dims[1];
+      row_dir = r.normalized();
+      col_dir = c.normalized();
+      normal = row_dir.cross(col_dir);
+      spacing_col = sp[1];  // VTK's x spacing is PixelSpacing[0], the row spacing: swap
+      spacing_row = sp[0];
+      if (!(r.norm() > 0.5 && c.norm() > 0.5) || !(normal.norm() > 0.5)) {
+        *why = file.filename().string() + ": no usable ImageOrientationPatient";
+        return false;
+      }
+      normal.normalize();
+    } else if (dims[0] != cols || dims[1] != rows || (r.normalized() - row_dir).norm() > 1e-4 ||
+               (c.normalized() - col_dir).norm() > 1e-4) {
+      *why = file.filename().string() + ": its size or orientation differs from the other slices";
+      return false;
+    }
+    Slice slice;
+    slice.ipp = Vector3d(ipp[0], ipp[1], ipp[2]);
+    slice.position = slice.ipp.dot(normal);
+    slice.pixels.resize(static_cast<size_t>(cols) * rows);
+    for (int j = 0; j < rows; ++j) {
+      for (int i = 0; i < cols; ++i) {  // VTK row j holds file row rows - 1 - j
+        slice.pixels[static_cast<size_t>(rows - 1 - j) * cols + i] =
+            static_cast<float>(image->GetScalarComponentAsDouble(i, j, 0, 0));
+      }
+    }
+    slices.push_back(std::move(slice));
+  }
+  if (slices.empty()) {
+    *why = "no DICOM image in the folder";
+    return false;
+  }
+  std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.position < b.position; });
+  double step = 1.0;
+  if (slices.size() > 1) {
+    step = (slices.back().position - slices.front().position) / static_cast<double>(slices.size() - 1);
+    for (size_t k = 1; k < slices.size(); ++k) {
+      const double gap = slices[k].position - slices[k - 1].position;
+      if (!(step > 0.0) || std::abs(gap - step) > 1e-3 * step + 1e-4) {
+        *why = "the slices are not evenly spaced along their normal (gap " + std::to_string(gap) + " mm, mean " +
+               std::to_string(step) + " mm; duplicated or missing slices?)";
+        return false;
+      }
+    }
+  }
+  out->size = Eigen::Vector3i(cols, rows, static_cast<int>(slices.size()));
+  out->values.resize(out->VoxelCount());
+  for (size_t k = 0; k < slices.size(); ++k) {
+    std::copy(slices[k].pixels.begin(), slices[k].pixels.end(),
+              out->values.begin() + static_cast<std::ptrdiff_t>(k * slices[k].pixels.size()));
+  }
+  out->origin_m = 1e-3 * slices.front().ipp;
+  out->spacing_m = 1e-3 * Vector3d(spacing_col, spacing_row, step);
+  out->direction.col(0) = row_dir;
+  out->direction.col(1) = col_dir;
+  out->direction.col(2) = normal;
+  return true;
+}
+
 }  // namespace
 
 bool ReadVolume(const std::string& path, const VolumeReadOptions& options, Volume* out, std::string* error) {
@@ -266,6 +375,14 @@ bool ReadVolume(const std::string& path, const VolumeReadOptions& options, Volum
     return fail("unknown volume format (expected .mha, .mhd, .nrrd, .nhdr, .nii, .nii.gz, .vti or a DICOM folder)");
   }
   if (kind != Kind::kDicom && fs::file_size(path, ec) == 0) return fail("the file is empty");
+  std::string why;
+  if (kind == Kind::kDicom) {
+    if (!ReadDicomSeries(path, out, &why)) return fail(why);
+    if (!Orthonormal(out->direction)) return fail("ImageOrientationPatient is not orthonormal");
+    if (options.spacing_override_m > 0.0) out->spacing_m.setConstant(options.spacing_override_m);
+    if (!(out->spacing_m.minCoeff() > 0.0)) return fail("the pixel spacing must be positive");
+    return true;
+  }
 
   vtkSmartPointer<vtkImageReader2> reader2;
   vtkSmartPointer<vtkXMLImageDataReader> xml;
@@ -300,9 +417,6 @@ bool ReadVolume(const std::string& path, const VolumeReadOptions& options, Volum
   if (messages.has_error()) return fail(messages.first_error());
   vtkImageData* image = vtkImageData::SafeDownCast(algorithm->GetOutputDataObject(0));
   if (image == nullptr) return fail("the reader gave no image");
-  if (kind == Kind::kDicom && image->GetNumberOfPoints() == 0) return fail("no readable DICOM series in the folder");
-
-  std::string why;
   if (!CopySamples(image, out, &why)) return fail(why);
 
   // Geometry in mm as the reader reports it, then per format what it misses.
@@ -360,19 +474,7 @@ bool ReadVolume(const std::string& path, const VolumeReadOptions& options, Volum
       if (units == 3) unit_m = 1e-6;
       break;
     }
-    case Kind::kDicom: {
-      // vtkDICOMImageReader gives spacing and origin but no direction; build it
-      // from ImageOrientationPatient (row and column cosines, LPS) and the slice normal.
-      auto* dicom = static_cast<vtkDICOMImageReader*>(reader2.Get());
-      const float* iop = dicom->GetImageOrientationPatient();
-      const Vector3d row(iop[0], iop[1], iop[2]), col(iop[3], iop[4], iop[5]);
-      if (row.norm() > 0.5 && col.norm() > 0.5) {
-        direction.col(0) = row.normalized();
-        direction.col(1) = col.normalized();
-        direction.col(2) = row.cross(col).normalized();
-      }
-      break;
-    }
+    case Kind::kDicom:  // read by ReadDicomSeries above
     case Kind::kVti:  // VTK 9.1's XML image reader reads the Direction attribute itself
     case Kind::kUnknown: break;
   }

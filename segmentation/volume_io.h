@@ -5,12 +5,15 @@
 //   .nrrd / .nhdr      NRRD           vtkNrrdReader
 //   .nii / .nii.gz     NIfTI-1        vtkNIFTIImageReader (qform, else sform)
 //   .vti               VTK XML image  vtkXMLImageDataReader
-//   a directory        DICOM series   vtkDICOMImageReader
+//   a directory        DICOM series   vtkDICOMImageReader, one file at a time
 // Samples become float (one component; multi-component data is rejected).
 // Positions are in the world frame W of volume.h (LPS, m); the files are read as mm.
 //
 // Where VTK 9.1 drops the orientation, one header field is read here (see
 // volume_io.cc): MetaImage TransformMatrix, NRRD "space" / "space directions".
+// For DICOM, VTK's folder reader gets the geometry wrong (origin 0, the
+// PixelSpacing pair swapped, rows bottom-up, slices not sorted along their
+// normal): the slices are read one by one and assembled here.
 //
 // Users of this header do not see VTK: it is linked privately.
 #include <string>

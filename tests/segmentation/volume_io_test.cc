@@ -197,6 +197,77 @@ TEST_F(VolumeIo, BadFilesGiveAnErrorNamingTheFile) {
   expect_error(Path("vec.nrrd"), "components");
 }
 
+// A hand-written DICOM series (explicit VR little endian, CT image storage):
+// 3 slices of 10 rows x 12 columns, uint16 value 100 r + c + 1000 s for file
+// slice s, written in reverse order of position; rows along +y, columns along
+// -x (ImageOrientationPatient 0\1\0\-1\0\0), PixelSpacing 0.5 (between
+// rows) \ 0.7 (between columns), slices 2 mm apart from (10, 20, 30) mm.
+std::string DicomElement(uint16_t group, uint16_t element, const char* vr, std::string value) {
+  const bool long_form = std::string(vr) == "OW" || std::string(vr) == "OB";
+  if (value.size() % 2) value += (std::string(vr) == "UI" ? '\0' : ' ');
+  std::string out;
+  const auto put16 = [&](uint16_t x) { out.append(reinterpret_cast<const char*>(&x), 2); };
+  const auto put32 = [&](uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
+  put16(group);
+  put16(element);
+  out += vr;
+  if (long_form) {
+    put16(0);
+    put32(static_cast<uint32_t>(value.size()));
+  } else {
+    put16(static_cast<uint16_t>(value.size()));
+  }
+  return out + value;
+}
+
+std::string U16(uint16_t x) { return std::string(reinterpret_cast<const char*>(&x), 2); }
+
+void WriteDicomSlice(const std::string& path, int s) {
+  const int rows = 10, cols = 12;
+  std::string pixels;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) pixels += U16(static_cast<uint16_t>(100 * r + c + 1000 * s));
+  const std::string uid = "1.2.3." + std::to_string(s);
+  std::string meta = DicomElement(0x0002, 0x0002, "UI", "1.2.840.10008.5.1.4.1.1.2") +
+                     DicomElement(0x0002, 0x0003, "UI", uid) + DicomElement(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+  const uint32_t meta_length = static_cast<uint32_t>(meta.size());
+  meta = DicomElement(0x0002, 0x0000, "UL", std::string(reinterpret_cast<const char*>(&meta_length), 4)) + meta;
+  const std::string data =
+      DicomElement(0x0008, 0x0016, "UI", "1.2.840.10008.5.1.4.1.1.2") + DicomElement(0x0008, 0x0018, "UI", uid) +
+      DicomElement(0x0008, 0x0060, "CS", "CT") + DicomElement(0x0018, 0x0050, "DS", "2") +
+      DicomElement(0x0020, 0x000d, "UI", "1.2.3") + DicomElement(0x0020, 0x000e, "UI", "1.2.3.4") +
+      DicomElement(0x0020, 0x0013, "IS", std::to_string(3 - s)) +
+      DicomElement(0x0020, 0x0032, "DS", "10\\20\\" + std::to_string(30 + 2 * s)) +
+      DicomElement(0x0020, 0x0037, "DS", "0\\1\\0\\-1\\0\\0") + DicomElement(0x0028, 0x0002, "US", U16(1)) +
+      DicomElement(0x0028, 0x0004, "CS", "MONOCHROME2") + DicomElement(0x0028, 0x0010, "US", U16(rows)) +
+      DicomElement(0x0028, 0x0011, "US", U16(cols)) + DicomElement(0x0028, 0x0030, "DS", "0.5\\0.7") +
+      DicomElement(0x0028, 0x0100, "US", U16(16)) + DicomElement(0x0028, 0x0101, "US", U16(16)) +
+      DicomElement(0x0028, 0x0102, "US", U16(15)) + DicomElement(0x0028, 0x0103, "US", U16(0)) +
+      DicomElement(0x7fe0, 0x0010, "OW", pixels);
+  std::ofstream(path, std::ios::binary) << std::string(128, '\0') << "DICM" << meta << data;
+}
+
+TEST_F(VolumeIo, DicomSeriesGeometry) {
+  fs::create_directories(Path("series"));
+  for (int s = 0; s < 3; ++s) WriteDicomSlice(Path("series/im" + std::to_string(s)), s);
+  std::ofstream(Path("series/README.txt")) << "not an image";
+  Volume v;
+  std::string error;
+  ASSERT_TRUE(ReadVolume(Path("series"), {}, &v, &error)) << error;
+  EXPECT_EQ(v.size, Eigen::Vector3i(12, 10, 3));
+  EXPECT_LT((v.spacing_m - 1e-3 * Vector3d(0.7, 0.5, 2.0)).norm(), 1e-9) << v.spacing_m.transpose();
+  Matrix3d d;
+  d << 0, -1, 0, 1, 0, 0, 0, 0, 1;  // columns: row direction +y, column direction -x, normal +z
+  EXPECT_LT((v.direction - d).norm(), 1e-6) << v.direction;
+  EXPECT_LT((v.origin_m - 1e-3 * Vector3d(10, 20, 30)).norm(), 1e-9);
+  // Index (c, r, s) holds file slice s's pixel at row r, column c.
+  for (int s = 0; s < 3; ++s)
+    for (int r : {0, 9})
+      for (int c : {0, 11}) EXPECT_EQ(v.At(c, r, s), 100 * r + c + 1000 * s) << c << " " << r << " " << s;
+  // ... at p = IPP_s + 0.7 c (row direction) + 0.5 r (column direction).
+  EXPECT_LT((v.IndexToWorld(Vector3d(11, 9, 2)) - 1e-3 * Vector3d(10 - 4.5, 20 + 7.7, 34)).norm(), 1e-9);
+}
+
 // The vmtk CT level set: TransformMatrix -1 0 0 0 -1 0 0 0 1, Offset -156.445 -24.6094 0.
 TEST(VolumeIoData, VmtkAortaGeometry) {
   const std::string path = std::string(COILSIM_SHARED_DIR) + "/data/vmtk-aorta/aorta-final-levelset.mha";
