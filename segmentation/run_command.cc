@@ -172,6 +172,12 @@ int RunCommand(int argc, char** argv) {
     }
     j["neck_contour_mm"] = contour;
   }
+  // A fragment to paste into a case file (docs/case-format.md): the wall mesh and the neck plane.
+  j["case"]["wall"] = {{"kind", "mesh"}, {"file", "wall" + ext}, {"units", "mm"}};
+  if (params.neck) {
+    j["case"]["neck"] = {{"point_mm", Mm(params.neck->point_m)},
+                         {"normal", {params.neck->normal.x(), params.neck->normal.y(), params.neck->normal.z()}}};
+  }
   j["timings_s"] = timings;
   std::ofstream(dir / "morphology.json") << j.dump(2) << "\n";
   std::printf("wall: %d triangles (%s), threshold %.4g%s", w.triangle_count,
