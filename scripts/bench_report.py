@@ -183,13 +183,17 @@ def main():
 
     add("## Segmentation (`coilsim_segment_bench`)")
     add("")
-    seg = load_json(os.path.join(bench, "segmentation.json"))
+    try:
+        with open(os.path.join(bench, "segment.txt")) as f:
+            seg = f.read().strip()
+    except OSError:
+        seg = ""
     if seg:
         add("```")
-        add(json.dumps(seg, indent=1))
+        add(seg)
         add("```")
     else:
-        add("Not measured (no segmentation.json).")
+        add("Not measured (no segment.txt: ../shared/data/volumes/aneurism.vti absent?).")
     add("")
     add("## Commands")
     add("")
@@ -198,6 +202,7 @@ def main():
     add(f"{build}/bin/coilsim_bench --benchmark_repetitions=5")
     add(f"{build}/bin/coilsim_contact_bench")
     add(f"{build}/bin/coilsim_live_bench")
+    add(f"{build}/bin/coilsim_segment_bench")
     add(f"{build}/bin/coilsim-server --batch --case server/cases/sphere-3d.json --result R.json --timeline T.csv")
     add("```")
     with open(out_path, "w") as f:
