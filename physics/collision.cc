@@ -100,42 +100,84 @@ void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs
 
 namespace {
 
-// The segment's nearest wall point among the candidate triangles: the
-// nearest triangle decides, its face normal tells the side.
-struct WallProximity {
-  bool found = false;
-  double gap_m = 0.0;  // m, signed surface gap (> 0 inside the lumen, not touching)
-  double xi = 0.0;     // 1, where along the segment
+// Signed distance (m, > 0 inside the lumen) of point x to the wall over the
+// candidate triangles, with the outward direction from its nearest wall point.
+double SignedWallDistance(const WallModel& wall, const std::vector<int>& candidates, const Vec3& x, Vec3* towards_lumen) {
+  const auto& v = wall.mesh().vertices_m;
+  double nearest = std::numeric_limits<double>::infinity();
+  Vec3 on_wall = x;
   int triangle = -1;
-  Vec3 normal = Vec3::UnitZ();  // 1, towards the lumen at the segment's point
-};
+  TriangleFeature feature = TriangleFeature::kFace;
+  for (int f : candidates) {
+    const Eigen::Vector3i& t = wall.mesh().triangles[f];
+    TriangleFeature where;
+    const Vec3 y = ClosestPointOnTriangle(x, v[t[0]], v[t[1]], v[t[2]], &where);
+    const double dist = (x - y).norm();
+    if (dist >= nearest) continue;
+    nearest = dist;
+    on_wall = y;
+    triangle = f;
+    feature = where;
+  }
+  if (triangle < 0) return nearest;
+  const Vec3& pseudo_normal = wall.FeatureNormal(triangle, feature);
+  const Vec3 offset = x - on_wall;
+  const bool inside = offset.dot(pseudo_normal) <= 0.0;
+  *towards_lumen = nearest > 1e-12 ? Vec3((inside ? 1.0 : -1.0) * offset / nearest) : Vec3(-pseudo_normal);
+  return inside ? nearest : -nearest;
+}
+
+// When the segment reaches the wall (crosses it or lies beyond it, which the
+// wall's indentation allows), its gap is that of its deepest point, not of
+// its nearest one: the signed distance is sampled along the axis.
+constexpr int kDepthSamples = 8;  // intervals along the segment (63 um for a 0.5 mm segment)
+
+}  // namespace
 
 WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
-                          double radius) {
+                          double radius, double reach) {
   WallProximity out;
   double nearest = std::numeric_limits<double>::infinity();
+  SegmentTriangleClosest best;
   const auto& v = wall.mesh().vertices_m;
   for (int f : candidates) {
     const Eigen::Vector3i& t = wall.mesh().triangles[f];
     const SegmentTriangleClosest c = ClosestSegmentTriangle(p, q, v[t[0]], v[t[1]], v[t[2]]);
     if (c.distance >= nearest) continue;
     nearest = c.distance;
-    const Vec3& face_normal = wall.face_normals()[f];
-    const Vec3 offset = c.on_segment - c.on_triangle;
-    const bool inside = offset.dot(face_normal) <= 0.0;
-    out.found = true;
-    out.gap_m = (inside ? c.distance : -c.distance) - radius;
-    out.xi = c.s;
+    best = c;
     out.triangle = f;
-    // From the wall point to the axis when inside, back otherwise.
-    out.normal = c.distance > 1e-12 ? Vec3((inside ? 1.0 : -1.0) * offset / c.distance) : Vec3(-face_normal);
   }
+  if (out.triangle < 0) return out;
+  const Vec3& pseudo_normal = wall.FeatureNormal(out.triangle, best.feature);
+  const Vec3 offset = best.on_segment - best.on_triangle;
+  const bool inside = offset.dot(pseudo_normal) <= 0.0;
+  out.found = true;
+  out.gap_m = (inside ? best.distance : -best.distance) - radius;
+  out.xi = best.s;
+  // From the wall point to the axis when inside, back otherwise.
+  out.normal = best.distance > 1e-12 ? Vec3((inside ? 1.0 : -1.0) * offset / best.distance) : Vec3(-pseudo_normal);
+  if (inside && best.distance > 1e-12) return out;
+  // The axis reaches the wall: the deepest sample decides.
+  double deepest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kDepthSamples; ++i) {
+    const double xi = static_cast<double>(i) / kDepthSamples;
+    Vec3 n;
+    const double phi = SignedWallDistance(wall, candidates, (1.0 - xi) * p + xi * q, &n);
+    // Farther than the candidates reach, the nearest candidate need not be
+    // the nearest wall point, nor its side right: not a trusted sample.
+    if (std::abs(phi) > reach) continue;
+    if (phi < deepest) {
+      deepest = phi;
+      out.xi = xi;
+      out.normal = n;
+    }
+  }
+  if (deepest < 0.0) out.gap_m = deepest - radius;
   return out;
 }
 
-}  // namespace
-
-double WallGap(const SimModel& model, SimData* data, int element) {
+double WallGap(const SimModel& model, SimData* data, int element, int max_triangles, double reach_m) {
   const CoilModel& cm = model.coils[data->active_coil];
   const CoilPose& pose = data->coils[data->active_coil].pose;
   const double radius = 0.5 * cm.spec.primary_diameter_m;
@@ -144,9 +186,11 @@ double WallGap(const SimModel& model, SimData* data, int element) {
   candidates.clear();
   const Vec3& p = pose.x_m[element];
   const Vec3& q = pose.x_m[element + 1];
-  data->wall_query.CandidateTriangles(wall, p, q, radius + model.contact.alarm_distance_m,
-                                      model.contact.max_triangles_per_segment, &candidates);
-  const WallProximity near = NearestWall(wall, candidates, p, q, radius);
+  const double reach = reach_m > 0.0 ? reach_m : radius + model.contact.alarm_distance_m;
+  data->wall_query.CandidateTriangles(wall, p, q, reach,
+                                      max_triangles > 0 ? max_triangles : model.contact.max_triangles_per_segment,
+                                      &candidates);
+  const WallProximity near = NearestWall(wall, candidates, p, q, radius, reach);
   return near.found ? near.gap_m : std::numeric_limits<double>::infinity();
 }
 
@@ -190,9 +234,10 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       const Vec3& q0 = start.x_m[k + 1];
       const double moved = std::max((pose.x_m[k] - p0).norm(), (pose.x_m[k + 1] - q0).norm());
       d.candidate_triangles.clear();
-      d.wall_query.CandidateTriangles(wall, p0, q0, radius + alarm + moved, model.contact.max_triangles_per_segment,
+      const double reach = radius + alarm + moved;
+      d.wall_query.CandidateTriangles(wall, p0, q0, reach, model.contact.max_triangles_per_segment,
                                       &d.candidate_triangles);
-      const WallProximity near = NearestWall(wall, d.candidate_triangles, p0, q0, radius);
+      const WallProximity near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, reach);
       if (!near.found) continue;
       Contact best;
       best.kind = ContactKind::kWall;
@@ -297,6 +342,53 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
     }
     if (!merged) push(c);
   }
+}
+
+namespace {
+constexpr int kSurveyTriangles = 1 << 16;  // every triangle near the segment
+constexpr double kSurveyReach = 1e-3;      // m, beyond the surface: deep overlaps are measured too
+}  // namespace
+
+PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data) {
+  PenetrationSurvey out;
+  SimData& d = *data;
+  if (!model.contact.enabled) return out;
+  const CoilModel& cm = model.coils[d.active_coil];
+  const CoilData& coil = d.coils[d.active_coil];
+  const CoilPose& pose = coil.pose;
+  const double radius = 0.5 * cm.spec.primary_diameter_m;
+  const int n = cm.element_count;
+  auto free_segment = [&](int k) { return !(coil.held[k] && coil.held[k + 1]); };
+  if (model.wall) {
+    for (int k = 0; k < n; ++k) {
+      if (!free_segment(k)) continue;
+      // Every triangle near the segment, not the step's capped candidate list.
+      const double gap = WallGap(model, data, k, kSurveyTriangles, radius + kSurveyReach) + d.element_indentation_m[k];
+      if (-gap > out.max_wall_penetration_m) {
+        out.max_wall_penetration_m = -gap;
+        out.worst_wall_element = k;
+      }
+    }
+  }
+  auto overlap = [&](const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
+    // Cheap rejection by the bounding spheres of the two segments.
+    const Vec3 c1 = 0.5 * (p1 + q1), c2 = 0.5 * (p2 + q2);
+    const double reach = 0.5 * (q1 - p1).norm() + 0.5 * (q2 - p2).norm() + 2.0 * radius;
+    if ((c1 - c2).squaredNorm() > reach * reach) return;
+    const double pen = 2.0 * radius - ClosestSegmentSegment(p1, q1, p2, q2).distance;
+    out.max_self_penetration_m = std::max(out.max_self_penetration_m, pen);
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!free_segment(i)) continue;
+    for (int j = i + 2; j < n; ++j) {
+      if (free_segment(j)) overlap(pose.x_m[i], pose.x_m[i + 1], pose.x_m[j], pose.x_m[j + 1]);
+    }
+    for (const auto& [other_coil, e] : d.obstacle_segments) {
+      const CoilPose& o = d.coils[other_coil].pose;
+      overlap(pose.x_m[i], pose.x_m[i + 1], o.x_m[e], o.x_m[e + 1]);
+    }
+  }
+  return out;
 }
 
 }  // namespace coilsim::physics

@@ -40,6 +40,31 @@ class SegmentBroadphase {
   std::unique_ptr<Impl> impl_;
 };
 
+class WallModel;
+
+// The closest approach of a capsule (axis p-q, radius) to the wall among the
+// candidate triangles. The side (inside the lumen or not) of the nearest wall
+// point is told by the pseudo-normal of the feature it lies on (face, edge or
+// vertex; WallModel::FeatureNormal), which is right at the wall's edges and
+// vertices too, where the face normal of one of the triangles sharing the
+// feature is not (Baerentzen and Aanaes 2005). When the axis reaches the
+// wall (crosses it, or lies beyond it, which the wall's indentation allows)
+// the gap is that of its deepest point, found by sampling the signed distance
+// along the axis, not that of its nearest point (which would stay at -radius
+// however deep the segment went).
+struct WallProximity {
+  bool found = false;
+  double gap_m = 0.0;  // m, signed surface gap (> 0 inside the lumen, not touching)
+  double xi = 0.0;     // 1, where along the segment
+  int triangle = -1;   // the nearest triangle
+  Vec3 normal = Vec3::UnitZ();  // 1, unit, towards the lumen at the segment's point
+};
+// `reach_m`: the candidates are all the triangles within this distance of
+// the segment (samples of the axis farther than it from every candidate are
+// not trusted).
+WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
+                          double radius_m, double reach_m);
+
 // Fills data->contacts from the active coil's current pose, with normals and
 // closest points taken on `reference` (the start of the step for the main
 // pass; the current pose itself for a projection pass).
@@ -50,6 +75,21 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
 // Signed gap (m) between the surface of segment `element` of the active coil
 // and the wall near it (largest overlap among the candidate triangles); used
 // to measure penetration after the correction. +inf when nothing is near.
-double WallGap(const SimModel& model, SimData* data, int element);
+// At most `max_triangles` candidates are examined (0: the model's
+// max_triangles_per_segment), those within `reach_m` of the axis (0: radius
+// plus the alarm distance).
+double WallGap(const SimModel& model, SimData* data, int element, int max_triangles = 0, double reach_m = 0.0);
+
+// Independent check of a pose (not part of the step): the largest wall and
+// coil-coil overlaps (m, >= 0) over every free segment of the active coil and
+// every non-adjacent pair of its free segments (and against detached coils),
+// whether or not they were contacts. The wall is taken displaced by its
+// indentation under each segment this step (data->element_indentation_m).
+struct PenetrationSurvey {
+  double max_wall_penetration_m = 0.0;
+  double max_self_penetration_m = 0.0;
+  int worst_wall_element = -1;
+};
+PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data);
 
 }  // namespace coilsim::physics

@@ -189,7 +189,10 @@ void MeasurePenetration(const SimModel& model, SimData* data) {
     const Contact& c = d.contacts[a];
     if (c.kind == ContactKind::kWall) {
       const double gap = WallGap(model, data, c.element) + d.element_indentation_m[c.element];
-      stats.max_wall_penetration_m = std::max(stats.max_wall_penetration_m, -gap);
+      if (-gap > stats.max_wall_penetration_m) {
+        stats.max_wall_penetration_m = -gap;
+        stats.worst_wall_element = c.element;
+      }
     } else {
       const CoilPose& other = c.kind == ContactKind::kSelf ? pose : d.coils[c.other_coil].pose;
       const SegmentSegmentClosest ss = ClosestSegmentSegment(pose.x_m[c.element], pose.x_m[c.element + 1],

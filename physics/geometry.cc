@@ -48,24 +48,43 @@ SegmentSegmentClosest ClosestSegmentSegment(const Vec3& p1, const Vec3& q1, cons
   return out;
 }
 
-Vec3 ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+Vec3 ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, TriangleFeature* feature) {
+  TriangleFeature unused;
+  TriangleFeature& f = feature != nullptr ? *feature : unused;
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  if (d1 <= 0.0 && d2 <= 0.0) {
+    f = TriangleFeature::kVertex0;
+    return a;
+  }
   const Vec3 bp = p - b;
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;
+  if (d3 >= 0.0 && d4 <= d3) {
+    f = TriangleFeature::kVertex1;
+    return b;
+  }
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    f = TriangleFeature::kEdge0;
+    return a + (d1 / (d1 - d3)) * ab;
+  }
   const Vec3 cp = p - c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;
+  if (d6 >= 0.0 && d5 <= d6) {
+    f = TriangleFeature::kVertex2;
+    return c;
+  }
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    f = TriangleFeature::kEdge2;
+    return a + (d2 / (d2 - d6)) * ac;
+  }
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    f = TriangleFeature::kEdge1;
     return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   }
+  f = TriangleFeature::kFace;
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
@@ -74,13 +93,14 @@ SegmentTriangleClosest ClosestSegmentTriangle(const Vec3& p, const Vec3& q, cons
                                               const Vec3& c) {
   SegmentTriangleClosest best;
   best.distance = std::numeric_limits<double>::infinity();
-  auto consider = [&](double s, const Vec3& on_seg, const Vec3& on_tri) {
+  auto consider = [&](double s, const Vec3& on_seg, const Vec3& on_tri, TriangleFeature feature) {
     const double dist = (on_seg - on_tri).norm();
     if (dist < best.distance) {
       best.distance = dist;
       best.s = s;
       best.on_segment = on_seg;
       best.on_triangle = on_tri;
+      best.feature = feature;
     }
   };
   // Does the segment cross the triangle's interior?
@@ -89,19 +109,24 @@ SegmentTriangleClosest ClosestSegmentTriangle(const Vec3& p, const Vec3& q, cons
   if ((dp > 0.0) != (dq > 0.0) && dp != dq) {
     const double s = dp / (dp - dq);
     const Vec3 x = p + s * (q - p);
-    const Vec3 onto = ClosestPointOnTriangle(x, a, b, c);
+    TriangleFeature where;
+    const Vec3 onto = ClosestPointOnTriangle(x, a, b, c, &where);
     if ((onto - x).squaredNorm() <= 1e-24 * std::max(1.0, n.norm())) {
-      consider(s, x, x);
+      consider(s, x, x, where);
       best.distance = 0.0;
       return best;
     }
   }
-  consider(0.0, p, ClosestPointOnTriangle(p, a, b, c));
-  consider(1.0, q, ClosestPointOnTriangle(q, a, b, c));
+  TriangleFeature where;
+  Vec3 onto = ClosestPointOnTriangle(p, a, b, c, &where);
+  consider(0.0, p, onto, where);
+  onto = ClosestPointOnTriangle(q, a, b, c, &where);
+  consider(1.0, q, onto, where);
   const Vec3* edges[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
-  for (auto& edge : edges) {
-    const SegmentSegmentClosest ss = ClosestSegmentSegment(p, q, *edge[0], *edge[1]);
-    consider(ss.s, ss.p1, ss.p2);
+  for (int e = 0; e < 3; ++e) {
+    const SegmentSegmentClosest ss = ClosestSegmentSegment(p, q, *edges[e][0], *edges[e][1]);
+    const TriangleFeature on_edge = ss.t <= 0.0 ? VertexFeature(e) : ss.t >= 1.0 ? VertexFeature((e + 1) % 3) : EdgeFeature(e);
+    consider(ss.s, ss.p1, ss.p2, on_edge);
   }
   return best;
 }

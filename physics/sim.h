@@ -69,7 +69,9 @@ struct ContactStepStats {
   double max_wall_indentation_m = 0.0;  // m, largest wall displacement (W_wall f)_n
   double max_wall_penetration_m = 0.0;  // m, after the correction (MeasurePenetration)
   double max_self_penetration_m = 0.0;  // m, after the correction
+  int worst_wall_element = -1;          // 1, the segment with the largest wall penetration (-1: none)
   int projection_passes = 0;            // 1, frictionless passes applied after the main solve
+  double max_overlap_after_passes_m = 0.0;  // m, largest overlap (wall or coil) the last check found
 };
 
 struct SimCounters {

@@ -70,21 +70,24 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     DetectCollisions(model, d.last_good.pose, model.contact.alarm_distance_m, data);
     ContactResponse(model, data);
     const ContactStepStats main = d.contact_stats;
-    // Projection passes on what the linearised correction left over.
+    // Projection passes on what the linearised correction left over: the
+    // whole coil is checked again on the corrected pose (a pass can push a
+    // segment that was clear into the wall), and only what still overlaps by
+    // more than the tolerance takes part in the next frictionless pass.
     int passes = 0;
     double worst = 0.0;
-    while (passes < model.contact.projection_passes) {
-      MeasurePenetration(model, data);
-      worst = std::max(d.contact_stats.max_wall_penetration_m, d.contact_stats.max_self_penetration_m);
-      if (worst <= model.contact.projection_tolerance_m) break;
-      // Only what still overlaps takes part in a projection pass.
+    for (;;) {
       DetectCollisions(model, coil.pose, model.contact.projection_tolerance_m, data);
+      worst = 0.0;
+      for (const Contact& c : d.contacts) worst = std::max(worst, -c.gap_m);
+      if (worst <= model.contact.projection_tolerance_m || passes >= model.contact.projection_passes) break;
       ContactResponse(model, data, /*frictionless=*/true);
       ++passes;
     }
     // Report the main solve's statistics (stick / slip, iterations).
     d.contact_stats = main;
     d.contact_stats.projection_passes = passes;
+    d.contact_stats.max_overlap_after_passes_m = worst;
     if (d.contact_overflow > 0) ++d.counters.contact_overflows;
     if (d.contact_stats.count > 0 && d.contact_stats.solver_status != ContactSolverStatus::kConverged) {
       ++d.counters.contact_not_converged;

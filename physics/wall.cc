@@ -1,6 +1,9 @@
 #include "physics/wall.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -54,6 +57,30 @@ std::shared_ptr<const WallModel> WallModel::Build(const WallMesh& mesh, const Wa
     wall->normals_.push_back(n.normalized());
     tris.emplace_back(t[0], t[1], t[2]);
   }
+  // Pseudo-normals of edges and vertices (angle-weighted; an edge's two
+  // faces both weigh pi).
+  const int nf = static_cast<int>(mesh.triangles.size());
+  wall->vertex_normals_.assign(nv, Vec3::Zero());
+  wall->triangle_edges_.assign(nf, Eigen::Vector3i::Constant(-1));
+  std::unordered_map<uint64_t, int> edge_index;
+  edge_index.reserve(3 * mesh.triangles.size() / 2 + 1);
+  for (int f = 0; f < nf; ++f) {
+    const Eigen::Vector3i& t = mesh.triangles[f];
+    const Vec3& n = wall->normals_[f];
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& x = mesh.vertices_m[t[i]];
+      const Vec3 e1 = (mesh.vertices_m[t[(i + 1) % 3]] - x).normalized();
+      const Vec3 e2 = (mesh.vertices_m[t[(i + 2) % 3]] - x).normalized();
+      wall->vertex_normals_[t[i]] += std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * n;
+      const uint64_t lo = std::min(t[i], t[(i + 1) % 3]), hi = std::max(t[i], t[(i + 1) % 3]);
+      const auto [it, added] = edge_index.emplace((hi << 32) | lo, static_cast<int>(wall->edge_normals_.size()));
+      if (added) wall->edge_normals_.push_back(Vec3::Zero());
+      wall->edge_normals_[it->second] += n;
+      wall->triangle_edges_[f][i] = it->second;
+    }
+  }
+  for (Vec3& n : wall->edge_normals_) n = n.norm() > 0.0 ? Vec3(n.normalized()) : n;
+  for (Vec3& n : wall->vertex_normals_) n = n.norm() > 0.0 ? Vec3(n.normalized()) : n;
   wall->fcl_ = std::make_unique<Fcl>();
   auto& bvh = wall->fcl_->bvh;
   bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -62,6 +89,13 @@ std::shared_ptr<const WallModel> WallModel::Build(const WallMesh& mesh, const Wa
   bvh->endModel();
   wall->fcl_->object = std::make_unique<fcl::CollisionObjectd>(bvh, fcl::Transform3d::Identity());
   return wall;
+}
+
+const Vec3& WallModel::FeatureNormal(int triangle, TriangleFeature feature) const {
+  const int k = static_cast<int>(feature);
+  if (k >= 4) return vertex_normals_[mesh_.triangles[triangle][k - 4]];
+  if (k >= 1) return edge_normals_[triangle_edges_[triangle][k - 1]];
+  return normals_[triangle];
 }
 
 struct WallQuery::Impl {
@@ -98,6 +132,20 @@ void WallQuery::CandidateTriangles(const WallModel& wall, const Vec3& p, const V
     const int id = impl_->result.getContact(i).b1;
     if (id >= 0 && id < triangles) out->push_back(id);
   }
+}
+
+double WindingNumber(const WallMesh& mesh, const Vec3& p) {
+  double total = 0.0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Vec3 a = mesh.vertices_m[t[0]] - p, b = mesh.vertices_m[t[1]] - p, c = mesh.vertices_m[t[2]] - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double numerator = a.dot(b.cross(c));
+    const double denominator = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    total += 2.0 * std::atan2(numerator, denominator);
+  }
+  // Triangles counter-clockwise seen from outside subtend positive solid
+  // angles at a point inside.
+  return total / (4.0 * M_PI);
 }
 
 }  // namespace coilsim::physics

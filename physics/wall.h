@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "physics/geometry.h"
 #include "physics/rotation.h"
 
 namespace coilsim::physics {
@@ -43,6 +44,14 @@ class WallModel {
 
   const WallMesh& mesh() const { return mesh_; }
   const std::vector<Vec3>& face_normals() const { return normals_; }
+  // The outward (out of the lumen) angle-weighted pseudo-normal of a feature
+  // of triangle `triangle` (Baerentzen and Aanaes, IEEE TVCG 11(3), 2005): the
+  // face normal for the interior, the mean of the two faces' normals for an
+  // edge, the incident faces' normals weighted by their angles at a vertex.
+  // For a point p whose nearest point on the mesh is x on that feature,
+  // (p - x) . pseudo-normal > 0 exactly when p is outside, which a face
+  // normal does not tell at edges and vertices of a non-convex mesh.
+  const Vec3& FeatureNormal(int triangle, TriangleFeature feature) const;
   const WallCompliance& compliance() const { return compliance_; }
 
   struct Fcl;
@@ -52,9 +61,18 @@ class WallModel {
   WallModel() = default;
   WallMesh mesh_;
   std::vector<Vec3> normals_;
+  std::vector<Vec3> edge_normals_;                 // per undirected edge
+  std::vector<Vec3> vertex_normals_;               // per vertex
+  std::vector<Eigen::Vector3i> triangle_edges_;    // edge i of triangle f: (t[i], t[(i + 1) % 3])
   WallCompliance compliance_;
   std::unique_ptr<Fcl> fcl_;
 };
+
+// Generalised winding number of the closed mesh about p (1 inside the lumen,
+// 0 outside, in between only near the surface): the sum of the triangles'
+// signed solid angles / 4 pi (Van Oosterom and Strackee 1983). O(triangles);
+// for checks, not for the step.
+double WindingNumber(const WallMesh& mesh, const Vec3& p);
 
 // Reusable query state (an FCL capsule and its result buffers), so that the
 // per-step queries do not allocate once warmed up.
