@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <memory>
 #include <sys/stat.h>
 
-#include "physics/contact_response.h"
+#include "physics/collision.h"
 #include "physics/shape_compare.h"
 #include "physics/step.h"
 #include "segmentation/mesh_io.h"
@@ -20,6 +23,38 @@ double Percentile(std::vector<double> v, double q) {
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
   std::nth_element(v.begin(), v.begin() + k, v.end());
   return v[k];
+}
+
+// Free nodes of the active coil that escaped the lumen: outside the wall mesh
+// (winding number below 1/2) with no wall near either of their segments (a
+// node pressed into the compliant wall is outside the undeformed mesh, by the
+// wall's indentation, and is measured by the penetration survey instead).
+int NodesEscaped(const physics::SimModel& model, physics::SimData* data) {
+  const physics::CoilData& coil = data->coils[data->active_coil];
+  const int elements = static_cast<int>(coil.pose.x_m.size()) - 1;
+  int escaped = 0;
+  for (int i = 0; i <= elements; ++i) {
+    if (coil.held[i] || physics::WindingNumber(model.wall->mesh(), coil.pose.x_m[i]) >= 0.5) continue;
+    const bool near_wall = (i > 0 && std::isfinite(physics::WallGap(model, data, i - 1, 1 << 16))) ||
+                           (i < elements && std::isfinite(physics::WallGap(model, data, i, 1 << 16)));
+    if (!near_wall) ++escaped;
+  }
+  return escaped;
+}
+constexpr int64_t kInsideCheckEvery = 100;  // steps between checks (each costs O(nodes x triangles))
+
+// The per-step timeline (docs/case-format.md, "Timeline").
+constexpr const char* kTimelineHeader =
+    "step,sim_time_s,deployed_length_m,contacts,wall_contacts,self_contacts,iterations,residual,"
+    "projection_passes,sticking,sliding,step_time_ms,max_wall_penetration_m,max_self_penetration_m,"
+    "worst_wall_element\n";
+
+void WriteTimelineRow(std::FILE* out, const physics::SimData& data, double step_ms) {
+  const physics::ContactStepStats& cs = data.contact_stats;
+  std::fprintf(out, "%lld,%.6f,%.9g,%d,%d,%d,%d,%.3g,%d,%d,%d,%.4f,%.4g,%.4g,%d\n",
+               static_cast<long long>(data.step), data.time_s, data.catheter.deployed_length_m, cs.count, cs.wall,
+               cs.self + cs.obstacle, cs.iterations, cs.residual, cs.projection_passes, cs.sticking, cs.sliding,
+               step_ms, cs.max_wall_penetration_m, cs.max_self_penetration_m, cs.worst_wall_element);
 }
 
 }  // namespace
@@ -45,8 +80,17 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   std::vector<double> step_ms;
   step_ms.reserve(static_cast<size_t>(std::min(c.run.max_sim_time_s / h + 1.0, 1e7)));
   std::vector<std::string> rejected;
-  int contacts_max = 0, max_iterations = 0;
+  int contacts_max = 0, max_iterations = 0, nodes_escaped_max = 0;
   double max_wall_penetration = 0.0, max_self_penetration = 0.0, max_indentation = 0.0, max_residual = 0.0;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> timeline(nullptr, &std::fclose);
+  if (!options.timeline_path.empty()) {
+    timeline.reset(std::fopen(options.timeline_path.c_str(), "w"));
+    if (!timeline) {
+      result["status"] = "cannot write the timeline " + options.timeline_path;
+      return result;
+    }
+    std::fputs(kTimelineHeader, timeline.get());
+  }
   const auto wall_start = std::chrono::steady_clock::now();
 
   while (data.time_s < c.run.max_sim_time_s - 0.5 * h) {
@@ -76,10 +120,19 @@ json RunBatch(const Case& c, const BatchOptions& options) {
     physics::Step(c.model, controls.input, &data);
     const auto t1 = std::chrono::steady_clock::now();
     step_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-    // Penetrations are measured on the corrected geometry at every step (not
-    // part of the timed step).
-    const physics::ContactStepStats& cs = data.contact_stats;
-    if (cs.count > 0) physics::MeasurePenetration(c.model, &data);
+    // Penetrations are measured on the corrected geometry at every step, over
+    // every segment and pair, contact or not (not part of the timed step).
+    physics::ContactStepStats& cs = data.contact_stats;
+    if (c.model.contact.enabled) {
+      const physics::PenetrationSurvey survey = physics::SurveyPenetration(c.model, &data);
+      cs.max_wall_penetration_m = survey.max_wall_penetration_m;
+      cs.max_self_penetration_m = survey.max_self_penetration_m;
+      cs.worst_wall_element = survey.worst_wall_element;
+    }
+    if (c.model.wall && (data.step % kInsideCheckEvery == 0)) {
+      nodes_escaped_max = std::max(nodes_escaped_max, NodesEscaped(c.model, &data));
+    }
+    if (timeline) WriteTimelineRow(timeline.get(), data, step_ms.back());
     contacts_max = std::max(contacts_max, cs.count);
     max_wall_penetration = std::max(max_wall_penetration, cs.max_wall_penetration_m);
     max_self_penetration = std::max(max_self_penetration, cs.max_self_penetration_m);
@@ -88,7 +141,9 @@ json RunBatch(const Case& c, const BatchOptions& options) {
     if (cs.count > 0) max_residual = std::max(max_residual, cs.residual);
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const bool timeline_failed = timeline && (std::fflush(timeline.get()) != 0 || std::ferror(timeline.get()));
 
+  if (c.model.wall) nodes_escaped_max = std::max(nodes_escaped_max, NodesEscaped(c.model, &data));
   const physics::CoilModel& coil = c.model.coils[data.active_coil];
   const physics::CoilData& state = data.coils[data.active_coil];
   json nodes = json::array();
@@ -110,6 +165,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   result["contacts_max"] = contacts_max;
   result["max_wall_penetration_m"] = contacts && c.model.wall ? json(max_wall_penetration) : json(nullptr);
   result["max_self_penetration_m"] = contacts ? json(max_self_penetration) : json(nullptr);
+  result["nodes_escaped_max"] = c.model.wall ? json(nodes_escaped_max) : json(nullptr);
   result["max_wall_indentation_m"] = contacts && c.model.wall ? json(max_indentation) : json(nullptr);
   result["contact_solver"] = {{"max_iterations", max_iterations},
                               {"max_residual", max_residual},
@@ -125,7 +181,9 @@ json RunBatch(const Case& c, const BatchOptions& options) {
                         {"non_finite_states", data.counters.non_finite_states},
                         {"line_searches", data.counters.line_searches}};
   result["rejected_commands"] = rejected;
-  if (data.counters.recoveries > 0) {
+  if (timeline_failed) {
+    result["status"] = "writing the timeline " + options.timeline_path + " failed";
+  } else if (data.counters.recoveries > 0) {
     result["status"] = "recovered: " + std::to_string(data.counters.recoveries) +
                        " steps failed and were undone (see counters)";
   } else if (!finished) {

@@ -14,6 +14,9 @@ namespace coilsim::server {
 struct BatchOptions {
   bool has_gesture = false;
   std::vector<TimedCommand> gesture;
+  // When not empty, one CSV row per simulated step is written here
+  // (docs/case-format.md, "Timeline"); the file is written as the run goes.
+  std::string timeline_path;
 };
 
 // Writes DIR/coil.vtk (the result's final nodes as a VTK legacy polyline, in

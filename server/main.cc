@@ -42,7 +42,7 @@ int Fail(const std::string& message) {
 
 int main(int argc, char** argv) {
   bool batch = false;
-  std::string case_path, result_path, gesture_path, export_dir;
+  std::string case_path, result_path, gesture_path, export_dir, timeline_path;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](std::string* out) {
@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
       if (!value(&gesture_path)) return Fail("--gesture needs a file");
     } else if (arg == "--export-dir") {
       if (!value(&export_dir)) return Fail("--export-dir needs a folder");
+    } else if (arg == "--timeline") {
+      if (!value(&timeline_path)) return Fail("--timeline needs a file");
     } else {
       return Fail("unknown argument '" + arg + "' (see coilsim-server --help)");
     }
@@ -84,6 +86,7 @@ int main(int argc, char** argv) {
     return Fail(error);
   }
   coilsim::server::BatchOptions options;
+  options.timeline_path = timeline_path;
   if (!gesture_path.empty()) {
     options.has_gesture = true;
     if (!coilsim::server::LoadGesture(gesture_path, &options.gesture, &error)) return Fail(error);
