@@ -194,7 +194,8 @@ double WallGap(const SimModel& model, SimData* data, int element, int max_triang
   return near.found ? near.gap_m : std::numeric_limits<double>::infinity();
 }
 
-void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data) {
+void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data,
+                      CandidateMode mode) {
   SimData& d = *data;
   d.contacts.clear();
   d.contact_overflow = 0;
@@ -234,10 +235,28 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       const Vec3& q0 = start.x_m[k + 1];
       const double moved = std::max((pose.x_m[k] - p0).norm(), (pose.x_m[k + 1] - q0).norm());
       d.candidate_triangles.clear();
-      const double reach = radius + alarm + moved;
-      d.wall_query.CandidateTriangles(wall, p0, q0, reach, model.contact.max_triangles_per_segment,
-                                      &d.candidate_triangles);
-      const WallProximity near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, reach);
+      const int slots = model.contact.max_triangles_per_segment;
+      int* recorded = d.wall_candidates.data() + static_cast<size_t>(k) * slots;
+      WallProximity near;
+      const double shift = std::max((p0 - d.wall_candidate_x_m[k]).norm(), (q0 - d.wall_candidate_x_m[k + 1]).norm());
+      const double kept_reach = d.wall_candidate_reach_m[k] - shift;
+      if (mode == CandidateMode::kReuse && d.wall_candidate_reach_m[k] > 0.0 && d.wall_candidate_count[k] < slots &&
+          kept_reach >= radius + std::max(max_gap_m, 0.0)) {
+        d.candidate_triangles.assign(recorded, recorded + d.wall_candidate_count[k]);
+        near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, kept_reach);
+      } else {
+        const double reach = radius + alarm + moved;
+        d.candidate_triangles.clear();
+        d.wall_query.CandidateTriangles(wall, p0, q0, reach, slots, &d.candidate_triangles);
+        near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, reach);
+        if (mode == CandidateMode::kRecord) {
+          d.wall_candidate_count[k] = static_cast<int>(d.candidate_triangles.size());
+          std::copy(d.candidate_triangles.begin(), d.candidate_triangles.end(), recorded);
+          d.wall_candidate_reach_m[k] = reach;
+          d.wall_candidate_x_m[k] = p0;
+          d.wall_candidate_x_m[k + 1] = q0;
+        }
+      }
       if (!near.found) continue;
       Contact best;
       best.kind = ContactKind::kWall;

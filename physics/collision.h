@@ -70,7 +70,14 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
 // pass; the current pose itself for a projection pass).
 // Contacts whose free gap exceeds `max_gap_m` are not kept (the alarm
 // distance for the main pass; the overlap tolerance for a projection pass).
-void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data);
+// kRecord keeps each segment's wall candidates (data->wall_candidates);
+// kReuse takes them instead of a new query wherever they are still complete:
+// the segment moved by D since they were gathered within reach R, so every
+// triangle within R - D of it is among them, and R - D covers d/2 + max_gap_m
+// (a candidate list that hit max_triangles_per_segment is never reused).
+enum class CandidateMode { kRecord, kReuse };
+void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data,
+                      CandidateMode mode = CandidateMode::kRecord);
 
 // Signed gap (m) between the surface of segment `element` of the active coil
 // and the wall near it (largest overlap among the candidate triangles); used

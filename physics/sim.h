@@ -121,6 +121,14 @@ struct SimData {
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   std::vector<double> contact_indentation;
   std::vector<double> element_indentation_m;  // m, wall indentation under each segment this step (all passes)
+  // The main detection's wall candidates, reused by the projection passes
+  // while still complete (collision.h): per segment, max_triangles_per_segment
+  // slots, how many are used, the reach they were gathered with (m, 0: none
+  // gathered), and the node positions they were gathered at (m).
+  std::vector<int> wall_candidates;
+  std::vector<int> wall_candidate_count;
+  std::vector<double> wall_candidate_reach_m;
+  std::vector<Vec3> wall_candidate_x_m;
   std::vector<Contact> previous_contacts;       // last step's contacts, for the warm start
   std::vector<Vec3> previous_forces_n;          // N, their forces in W (on `element`)
 };

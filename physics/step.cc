@@ -77,7 +77,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     int passes = 0;
     double worst = 0.0;
     for (;;) {
-      DetectCollisions(model, coil.pose, model.contact.projection_tolerance_m, data);
+      DetectCollisions(model, coil.pose, model.contact.projection_tolerance_m, data, CandidateMode::kReuse);
       worst = 0.0;
       for (const Contact& c : d.contacts) worst = std::max(worst, -c.gap_m);
       if (worst <= model.contact.projection_tolerance_m || passes >= model.contact.projection_passes) break;
