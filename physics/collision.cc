@@ -381,8 +381,12 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data) {
   if (model.wall) {
     for (int k = 0; k < n; ++k) {
       if (!free_segment(k)) continue;
-      // Every triangle near the segment, not the step's capped candidate list.
-      const double gap = WallGap(model, data, k, kSurveyTriangles, radius + kSurveyReach) + d.element_indentation_m[k];
+      // Every triangle near the segment, not the step's capped candidate
+      // list; where the axis reaches the undeformed wall (gap <= -d/2), every
+      // triangle within 1 mm, so that a deep point is measured too.
+      double gap = WallGap(model, data, k, kSurveyTriangles, radius + model.contact.alarm_distance_m);
+      if (gap <= -radius) gap = WallGap(model, data, k, kSurveyTriangles, radius + kSurveyReach);
+      gap += d.element_indentation_m[k];
       if (-gap > out.max_wall_penetration_m) {
         out.max_wall_penetration_m = -gap;
         out.worst_wall_element = k;
