@@ -1,10 +1,17 @@
-// Step time against the number of active contacts: the built-in sphere case
-// (100 mm helical coil, 200 beams, closed 6 mm sphere) deployed at 10 mm/s to
-// a given length, then timed while the push goes on. Run with `make bench`.
+// Step time against the number of active contacts: the sphere case (100 mm
+// helical coil, closed 6 mm sphere) deployed to a given length, then timed
+// while the push goes on. Run with `make bench`.
+//   BM_SphereStep       the shipped sphere-helical case (200 beams, 10 mm/s): 0 to ~200 contacts;
+//   BM_DenseSphereStep  the same coil cut into 500 beams (0.2 mm segments), deployed at the
+//                       case's maximum speed (50 mm/s) and timed at 10 mm/s: ~200 to ~500 contacts
+//                       (one coil of 200 beams never holds 500; several coils would).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -20,24 +27,38 @@ struct Deployed {
   physics::StepInput input;
 };
 
-// One deployment per length, shared by the repetitions.
-Deployed& DeployedTo(double length_mm) {
-  static std::map<double, std::unique_ptr<Deployed>> cache;
-  auto& slot = cache[length_mm];
+// The sphere-helical case with `elements` beams (contact storage to match).
+server::Case SphereCase(int elements) {
+  std::ifstream in(std::string(COILSIM_CASES_DIR) + "/sphere-helical.json");
+  nlohmann::json json = nlohmann::json::parse(in);
+  json["coils"][0]["elements"] = elements;
+  json["contact"]["max_contacts"] = std::max(800, 3 * elements);
+  server::Case c;
+  std::string error;
+  if (!server::ParseCase(json, COILSIM_CASES_DIR, &c, &error)) std::abort();
+  return c;
+}
+
+// One deployment per beam count, shared by the benchmarks in the order they
+// run (increasing lengths): pushed on at `setup_speed_mm_per_s` to the
+// requested length, then timed at the case's speed.
+Deployed& DeployedTo(int elements, double length_mm, double setup_speed_mm_per_s) {
+  static std::map<int, std::unique_ptr<Deployed>> cache;
+  auto& slot = cache[elements];
   if (!slot) {
     slot = std::make_unique<Deployed>();
+    slot->c = SphereCase(elements);
     std::string error;
-    if (!server::LoadCase(std::string(COILSIM_CASES_DIR) + "/sphere-helical.json", &slot->c, &error)) std::abort();
     if (!physics::MakeSimData(slot->c.model, slot->c.tip, &slot->data, &error)) std::abort();
     slot->input.tip_pose = slot->c.tip;
-    slot->input.push_speed_m_per_s = slot->c.run.push_speed_m_per_s;
-    while (slot->data.catheter.deployed_length_m < 1e-3 * length_mm) physics::Step(slot->c.model, slot->input, &slot->data);
   }
+  slot->input.push_speed_m_per_s = 1e-3 * setup_speed_mm_per_s;
+  while (slot->data.catheter.deployed_length_m < 1e-3 * length_mm) physics::Step(slot->c.model, slot->input, &slot->data);
+  slot->input.push_speed_m_per_s = slot->c.run.push_speed_m_per_s;
   return *slot;
 }
 
-void BM_SphereStep(benchmark::State& state) {
-  Deployed& d = DeployedTo(static_cast<double>(state.range(0)));
+void TimeSteps(benchmark::State& state, Deployed& d) {
   double contacts = 0.0;
   int64_t steps = 0;
   for (auto _ : state) {
@@ -48,7 +69,16 @@ void BM_SphereStep(benchmark::State& state) {
   state.counters["contacts"] = steps > 0 ? contacts / static_cast<double>(steps) : 0.0;
   state.counters["deployed_mm"] = 1e3 * d.data.catheter.deployed_length_m;
 }
+
+void BM_SphereStep(benchmark::State& state) {
+  TimeSteps(state, DeployedTo(200, static_cast<double>(state.range(0)), 10.0));
+}
 BENCHMARK(BM_SphereStep)->Arg(3)->Arg(15)->Arg(40)->Arg(80)->Unit(benchmark::kMillisecond)->Iterations(50);
+
+void BM_DenseSphereStep(benchmark::State& state) {
+  TimeSteps(state, DeployedTo(500, static_cast<double>(state.range(0)), 50.0));
+}
+BENCHMARK(BM_DenseSphereStep)->Arg(50)->Arg(85)->Unit(benchmark::kMillisecond)->Iterations(20);
 
 }  // namespace
 }  // namespace coilsim
