@@ -245,7 +245,11 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
         d.candidate_triangles.assign(recorded, recorded + d.wall_candidate_count[k]);
         near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, kept_reach);
       } else {
-        const double reach = radius + alarm + moved;
+        // A segment pressed into the compliant wall has its axis up to the
+        // wall's indentation beyond the undeformed wall: the candidates must
+        // reach that deep for its deepest point to be measured.
+        const double sunk = std::max(d.previous_indentation_m[k], d.element_indentation_m[k]);
+        const double reach = radius + alarm + moved + sunk;
         d.candidate_triangles.clear();
         d.wall_query.CandidateTriangles(wall, p0, q0, reach, slots, &d.candidate_triangles);
         near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, reach);

@@ -109,6 +109,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.correction.setZero(6 * n);
   d.contact_indentation.assign(cap, 0.0);
   d.element_indentation_m.assign(cm.element_count, 0.0);
+  d.previous_indentation_m.assign(cm.element_count, 0.0);
   d.wall_candidates.assign(static_cast<size_t>(cm.element_count) * model.contact.max_triangles_per_segment, -1);
   d.wall_candidate_count.assign(cm.element_count, 0);
   d.wall_candidate_reach_m.assign(cm.element_count, 0.0);

@@ -121,6 +121,7 @@ struct SimData {
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   std::vector<double> contact_indentation;
   std::vector<double> element_indentation_m;  // m, wall indentation under each segment this step (all passes)
+  std::vector<double> previous_indentation_m; // m, the same at the end of the last step
   // The main detection's wall candidates, reused by the projection passes
   // while still complete (collision.h): per segment, max_triangles_per_segment
   // slots, how many are used, the reach they were gathered with (m, 0: none

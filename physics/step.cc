@@ -66,6 +66,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   StepStatus status = FreeMotion(model, data);
   d.contact_stats = ContactStepStats{};
   if (status == StepStatus::kOk && model.contact.enabled) {
+    std::copy(d.element_indentation_m.begin(), d.element_indentation_m.end(), d.previous_indentation_m.begin());
     std::fill(d.element_indentation_m.begin(), d.element_indentation_m.end(), 0.0);
     DetectCollisions(model, d.last_good.pose, model.contact.alarm_distance_m, data);
     ContactResponse(model, data);
