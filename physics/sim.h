@@ -69,7 +69,9 @@ struct ContactStepStats {
   double max_wall_indentation_m = 0.0;  // m, largest wall displacement (W_wall f)_n
   double max_wall_penetration_m = 0.0;  // m, after the correction (MeasurePenetration)
   double max_self_penetration_m = 0.0;  // m, after the correction
+  int worst_wall_element = -1;          // 1, the segment with the largest wall penetration (-1: none)
   int projection_passes = 0;            // 1, frictionless passes applied after the main solve
+  double max_overlap_after_passes_m = 0.0;  // m, largest overlap (wall or coil) the last check found
 };
 
 struct SimCounters {
@@ -119,6 +121,15 @@ struct SimData {
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   std::vector<double> contact_indentation;
   std::vector<double> element_indentation_m;  // m, wall indentation under each segment this step (all passes)
+  std::vector<double> previous_indentation_m; // m, the same at the end of the last step
+  // The main detection's wall candidates, reused by the projection passes
+  // while still complete (collision.h): per segment, max_triangles_per_segment
+  // slots, how many are used, the reach they were gathered with (m, 0: none
+  // gathered), and the node positions they were gathered at (m).
+  std::vector<int> wall_candidates;
+  std::vector<int> wall_candidate_count;
+  std::vector<double> wall_candidate_reach_m;
+  std::vector<Vec3> wall_candidate_x_m;
   std::vector<Contact> previous_contacts;       // last step's contacts, for the warm start
   std::vector<Vec3> previous_forces_n;          // N, their forces in W (on `element`)
 };

@@ -16,6 +16,9 @@ struct BatchOptions {
   bool has_gesture = false;
   std::vector<TimedCommand> gesture;
   MetricsOptions metrics;  // clinical metrics of the final state (server/metrics_report.h)
+  // When not empty, one CSV row per simulated step is written here
+  // (docs/case-format.md, "Timeline"); the file is written as the run goes.
+  std::string timeline_path;
 };
 
 // Writes DIR/coil.vtk (the result's final nodes as a VTK legacy polyline, in

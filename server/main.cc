@@ -60,6 +60,8 @@ void PrintUsage(FILE* out) {
                "  --gesture FILE     timed commands (push, pull, stop, target, rotate, tip, pause,\n"
                "                     resume, reset, next-coil, detach); default: push the coil at the\n"
                "                     case's push speed until fully deployed, then let it settle\n"
+               "  --timeline FILE    also write one CSV row per step (contacts, solver, step time,\n"
+               "                     penetrations; docs/case-format.md)\n"
                "  --export-dir DIR   also write DIR/coil.vtk (final coil, VTK polyline) and, with a\n"
                "                     wall, DIR/wall.vtp, for ParaView\n"
                "  --fluoro-png FILE  also write the simulated fluoroscopic view of the final state (docs/metrics.md)\n"
@@ -168,7 +170,7 @@ std::string DefaultLogPath(const std::string& session) {
 int main(int argc, char** argv) {
   bool batch = false, no_log = false;
   coilsim::server::MetricsOptions metrics;  // --fluoro-png, --view-*-deg, --coverage-distance-mm
-  std::string case_path, result_path, gesture_path, export_dir, replay_path, log_path;
+  std::string case_path, result_path, gesture_path, export_dir, replay_path, log_path, timeline_path;
   coilsim::server::LiveOptions live;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -236,6 +238,8 @@ int main(int argc, char** argv) {
       if (!value(&log_path) || log_path.empty()) return Fail("--session-log needs a file");
     } else if (arg == "--no-session-log") {
       no_log = true;
+    } else if (arg == "--timeline") {
+      if (!value(&timeline_path)) return Fail("--timeline needs a file");
     } else {
       return Fail("unknown argument '" + arg + "' (see coilsim-server --help)");
     }
@@ -266,6 +270,7 @@ int main(int argc, char** argv) {
   if (result_path.empty()) return Fail("--batch needs --result FILE");
   coilsim::server::BatchOptions options;
   options.metrics = metrics;
+  options.timeline_path = timeline_path;
   if (!gesture_path.empty()) {
     options.has_gesture = true;
     if (!coilsim::server::LoadGesture(gesture_path, &options.gesture, &error)) return Fail(error);
