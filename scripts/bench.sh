@@ -1,16 +1,36 @@
 #!/usr/bin/env bash
-# Runs the benchmarks and keeps their JSON under BUILD/bench/.
+# Runs the benchmarks, keeps their outputs under BUILD/bench/ and writes
+# docs/BENCHMARKS.md (scripts/bench_report.py). Takes about 40 minutes on the
+# 2-core machine: most of it is the whole deployments (set COILSIM_BENCH_QUICK=1
+# to skip them).
 set -euo pipefail
 build="${1:-build}"
-mkdir -p "$build/bench"
+out="$build/bench"
+mkdir -p "$out"
+echo "bench: coil mechanics (free motion, block solve)"
 "$build/bin/coilsim_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
-  --benchmark_out="$build/bench/physics.json" --benchmark_out_format=json
-echo "bench: contact steps in the sphere case (deploys the coil first: several minutes)"
-"$build/bin/coilsim_contact_bench" --benchmark_out="$build/bench/contacts.json" --benchmark_out_format=json
-echo "bench: live server (loop rate with 0 and 10 subscribers, deadman latency: about 40 s)"
-"$build/bin/coilsim_live_bench" | tee "$build/bench/live.json"
+  --benchmark_out="$out/physics.json" --benchmark_out_format=json
+echo "bench: step time against active contacts (deploys the coil first: several minutes)"
+"$build/bin/coilsim_contact_bench" --benchmark_out="$out/contacts.json" --benchmark_out_format=json
+echo "bench: live server (loop rate with 0 and 10 subscribers, command-to-state latency, deadman)"
+"$build/bin/coilsim_live_bench" | tee "$out/live.json"
 echo "bench: segmentation of the 256^3 aneurism.vti, end to end and per stage (skipped when the data is absent)"
 if [ -e ../shared/data/volumes/aneurism.vti ]; then
-  "$build/bin/coilsim_segment_bench" | tee "$build/bench/segment.txt"
+  "$build/bin/coilsim_segment_bench" | tee "$out/segment.txt"
 fi
-echo "bench: JSON in $build/bench/physics.json, contacts.json and live.json; segment.txt"
+if [ "${COILSIM_BENCH_QUICK:-0}" != 1 ]; then
+  echo "bench: whole first-coil deployment into the 6 mm sphere at h = 1 ms and h = 10 ms (timelines)"
+  "$build/bin/coilsim-server" --batch --case server/cases/sphere-3d.json --result "$out/sphere-3d-h1ms.result.json" \
+    --timeline "$out/sphere-3d-h1ms.timeline.csv"
+  python3 - "$out/sphere-3d-h10ms.json" <<'PY'
+import json, sys
+c = json.load(open("server/cases/sphere-3d.json"))
+c["name"] = "sphere-3d-h10ms"
+c["time_step_s"] = 0.01
+json.dump(c, open(sys.argv[1], "w"), indent=1)
+PY
+  "$build/bin/coilsim-server" --batch --case "$out/sphere-3d-h10ms.json" --result "$out/sphere-3d-h10ms.result.json" \
+    --timeline "$out/sphere-3d-h10ms.timeline.csv" || true
+fi
+python3 scripts/bench_report.py "$build" docs/BENCHMARKS.md
+echo "bench: outputs in $out/, summary in docs/BENCHMARKS.md"

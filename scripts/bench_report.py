@@ -84,6 +84,7 @@ def timeline_summary(path):
         "max": max(t),
         "contacts_max": max(contacts) if contacts else None,
         "total_s": sum(t) / 1e3,
+        "sim_s": float(rows[-1].get("sim_time_s", "nan")),
     }
 
 
@@ -145,11 +146,11 @@ def main():
         if not s:
             continue
         if not found:
-            add("| run | steps | median ms | p90 ms | p99 ms | max ms | contacts max | compute time |")
-            add("|---|---|---|---|---|---|---|---|")
+            add("| run | steps | median ms | p90 ms | p99 ms | max ms | contacts max | compute time | real-time factor |")
+            add("|---|---|---|---|---|---|---|---|---|")
             found = True
         add(f"| `{name[:-13]}` | {s['steps']} | {s['median']:.2f} | {s['p90']:.2f} | {s['p99']:.2f} | "
-            f"{s['max']:.1f} | {s['contacts_max']} | {s['total_s']:.1f} s |")
+            f"{s['max']:.1f} | {s['contacts_max']} | {s['total_s']:.1f} s | {s['sim_s'] / s['total_s']:.3f} |")
     if not found:
         add("Not measured (no *.timeline.csv).")
     add("")
