@@ -155,6 +155,29 @@ def main():
         add("Not measured (no *.timeline.csv).")
     add("")
 
+    add("## Where the time of a contact step goes")
+    add("")
+    add("Profiled on 2026-12-13 with `perf record -F 199 --call-graph dwarf` attached for 15 s to the "
+        "sphere-3d batch run at about 50 mm deployed (50-100 contacts), inclusive shares of the samples:")
+    add("")
+    add("| stage | share |")
+    add("|---|---|")
+    add("| contact response (`ContactResponse`), of which | 62 % |")
+    add("| &nbsp;&nbsp;Gauss-Seidel sweeps and local Signorini-Coulomb solves (`SolveContacts`) | 52 % |")
+    add("| &nbsp;&nbsp;building X = C H^T (`BlockTridiagonal::SolveColumns`) and W | 8 % |")
+    add("| collision detection (`DetectCollisions`), of which | 30 % |")
+    add("| &nbsp;&nbsp;FCL BVH queries for wall candidates (`WallQuery::CandidateTriangles`) | 26 % |")
+    add("| &nbsp;&nbsp;exact segment-triangle distances (`NearestWall`) | 9 % (overlaps the line above) |")
+    add("| batch diagnostics (`SurveyPenetration`, not part of the live step) | 6 % |")
+    add("| free motion (assembly, block LDL^T factorisation and solve) | 0.7 % |")
+    add("")
+    add("So the mechanics is cheap (0.3 ms a step) and the contacts cost everything: Gauss-Seidel on a "
+        "dense W, iterating up to its 500-sweep cap where nearly redundant contacts make W close to "
+        "singular, then the FCL queries repeated in every projection pass. The next steps are a "
+        "chain-structured O(N + m) sweep (as BeamAdapter does), fewer redundant contacts, and "
+        "candidates kept across passes.")
+    add("")
+
     add("## Live server over DDS (`coilsim_live_bench`, loopback)")
     add("")
     live = load_json(os.path.join(bench, "live.json"))
