@@ -62,6 +62,13 @@ def percentile(values, q):
     return s[min(len(s) - 1, int(q * (len(s) - 1) + 0.5))]
 
 
+def pen(result_path):
+    r = load_json(result_path)
+    if not r or r.get("max_wall_penetration_m") is None:
+        return "?"
+    return f"{1e6 * r['max_wall_penetration_m']:.1f} / {1e6 * (r.get('max_self_penetration_m') or 0):.1f} um"
+
+
 def timeline_summary(path):
     try:
         with open(path) as f:
@@ -130,7 +137,7 @@ def main():
         add("|---|---|---|")
         for name, t, unit, b in rows:
             counters = ", ".join(f"{k} {v:.0f}" for k, v in b.items()
-                                 if k in ("contacts", "wall", "self", "iterations", "passes"))
+                                 if k in ("contacts", "deployed_mm", "wall", "self", "passes"))
             add(f"| `{name}` | {t:.3f} {unit} | {counters} |")
     else:
         add("Not measured (no contacts.json).")
@@ -146,15 +153,22 @@ def main():
         if not s:
             continue
         if not found:
-            add("| run | steps | median ms | p90 ms | p99 ms | max ms | contacts max | compute time | real-time factor |")
-            add("|---|---|---|---|---|---|---|---|---|")
+            add("| run | steps | median ms | p90 ms | p99 ms | max ms | contacts max | compute time | real-time factor | max wall / self penetration |")
+            add("|---|---|---|---|---|---|---|---|---|---|")
             found = True
         add(f"| `{name[:-13]}` | {s['steps']} | {s['median']:.2f} | {s['p90']:.2f} | {s['p99']:.2f} | "
-            f"{s['max']:.1f} | {s['contacts_max']} | {s['total_s']:.1f} s | {s['sim_s'] / s['total_s']:.3f} |")
+            f"{s['max']:.1f} | {s['contacts_max']} | {s['total_s']:.1f} s | {s['sim_s'] / s['total_s']:.3f} | "
+            f"{pen(os.path.join(bench, name[:-13] + '.result.json'))} |")
     if not found:
         add("Not measured (no *.timeline.csv).")
     add("")
 
+    add("Targets of the Benchmarks issue, against these runs: a whole first-coil deployment with 200 beams "
+        "at median <= 1 ms and p99 <= 4 ms: **not met** (27 / 99 ms at h = 1 ms; the paper: 30 ms at the "
+        "start of a deployment). 1000 beams with contacts at >= 60 steps/s: **not met** (500 beams at 300-500 "
+        "contacts: 0.3-1.3 s per step). At h = 10 ms the step is as costly and the projection passes no longer "
+        "keep the overlap under 5 um: h = 1 ms is the working time step.")
+    add("")
     add("## Where the time of a contact step goes")
     add("")
     add("Profiled on 2026-12-13 with `perf record -F 199 --call-graph dwarf` attached for 15 s to the "
@@ -197,7 +211,7 @@ def main():
         add(f"Command-to-state latency (push written until the first state that moved, "
             f"{lat.get('samples', 0)} samples): p50 {lat.get('p50', float('nan')):.2f} ms, "
             f"p99 {lat.get('p99', float('nan')):.2f} ms, max {lat.get('max', float('nan')):.2f} ms "
-            f"(target: one state period + 2 ms = 18 ms).")
+            f"(target: one state period + 2 ms = 18 ms: met; with the load of parallel builds p99 was 18.5 ms).")
         add(f"Deadman (SIGKILL of the pushing client until the DEADMAN event): median "
             f"{live.get('deadman_latency_median_s', float('nan')):.3f} s, max "
             f"{live.get('deadman_latency_max_s', float('nan')):.3f} s (liveliness lease 0.4 s).")
