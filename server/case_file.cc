@@ -1,5 +1,8 @@
 #include "server/case_file.h"
 
+#include <climits>
+#include <cstdlib>
+
 #include <cmath>
 #include <fstream>
 
@@ -244,23 +247,33 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   return true;
 }
 
-bool LoadCase(const std::string& path, Case* out, std::string* error) {
+bool ReadJsonFile(const std::string& path, const std::string& what, json* out, std::string* error) {
   std::ifstream in(path);
   if (!in) {
-    *error = "cannot open case file " + path;
+    *error = "cannot open " + what + " " + path;
     return false;
   }
-  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) {
-    *error = "case file " + path + " is not valid JSON";
+  *out = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (out->is_discarded()) {
+    *error = what + " " + path + " is not valid JSON";
     return false;
   }
+  return true;
+}
+
+bool LoadCase(const std::string& path, Case* out, std::string* error, json* json_out, std::string* base_dir) {
+  json j;
+  if (!ReadJsonFile(path, "case file", &j, error)) return false;
   const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
+  std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
+  char resolved[PATH_MAX];
+  if (realpath(dir.c_str(), resolved) != nullptr) dir = resolved;
   if (!ParseCase(j, dir, out, error)) {
     *error = path + ": " + *error;
     return false;
   }
+  if (json_out != nullptr) *json_out = std::move(j);
+  if (base_dir != nullptr) *base_dir = dir;
   return true;
 }
 

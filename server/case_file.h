@@ -55,7 +55,13 @@ struct Case {
 
 // Parses a case; on failure returns false and says which key is wrong.
 bool ParseCase(const nlohmann::json& json, const std::string& base_dir, Case* out, std::string* error);
-bool LoadCase(const std::string& path, Case* out, std::string* error);
+// With `json` and `base_dir`, also returns the case as read and the absolute
+// folder its relative paths are relative to (for the live server's session log).
+bool LoadCase(const std::string& path, Case* out, std::string* error, nlohmann::json* json = nullptr,
+              std::string* base_dir = nullptr);
+
+// Reads a JSON file; `what` names it in the error ("case file", "gesture file", ...).
+bool ReadJsonFile(const std::string& path, const std::string& what, nlohmann::json* out, std::string* error);
 
 // The built-in default case of batch runs (a free-space helical coil).
 const char* DefaultCaseJson();

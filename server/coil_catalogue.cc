@@ -1,4 +1,5 @@
 #include "server/coil_catalogue.h"
+#include "server/case_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -77,16 +78,8 @@ bool ParseCatalogue(const json& j, std::vector<CatalogueCoil>* out, std::string*
 }
 
 bool LoadCatalogue(const std::string& path, std::vector<CatalogueCoil>* out, std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = "cannot read " + path;
-    return false;
-  }
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded()) {
-    *error = path + ": not valid JSON";
-    return false;
-  }
+  json j;
+  if (!ReadJsonFile(path, "coil catalogue", &j, error)) return false;
   if (!ParseCatalogue(j, out, error)) {
     *error = path + ": " + *error;
     return false;

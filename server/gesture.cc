@@ -254,16 +254,8 @@ bool ParseGesture(const json& j, std::vector<TimedCommand>* out, std::string* er
 }
 
 bool LoadGesture(const std::string& path, std::vector<TimedCommand>* out, std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = "cannot open gesture file " + path;
-    return false;
-  }
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded()) {
-    *error = "gesture file " + path + " is not valid JSON";
-    return false;
-  }
+  json j;
+  if (!ReadJsonFile(path, "gesture file", &j, error)) return false;
   if (!ParseGesture(j, out, error)) {
     *error = path + ": " + *error;
     return false;

@@ -109,25 +109,7 @@ bool LoadCaseWithJson(const std::string& path, bool live, coilsim::server::Case*
     }
     return true;
   }
-  std::ifstream in(path);
-  if (!in) {
-    *error = "cannot open case file " + path;
-    return false;
-  }
-  *json = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (json->is_discarded()) {
-    *error = "case file " + path + " is not valid JSON";
-    return false;
-  }
-  char resolved[4096];
-  const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-  *base_dir = realpath(dir.c_str(), resolved) != nullptr ? std::string(resolved) : dir;
-  if (!coilsim::server::ParseCase(*json, *base_dir, c, error)) {
-    *error = path + ": " + *error;
-    return false;
-  }
-  return true;
+  return coilsim::server::LoadCase(path, c, error, json, base_dir);
 }
 
 int RunReplayMode(const std::string& log_path, const std::string& case_path, const std::string& result_path) {

@@ -106,10 +106,8 @@ int main(int argc, char** argv) {
 
   if (command == "metrics") {
     if (case_path.empty() || result_path.empty()) return Fail("metrics needs --case and --result");
-    std::ifstream in(result_path);
-    if (!in) return Fail("cannot read " + result_path);
-    const json result = json::parse(in, nullptr, false);
-    if (result.is_discarded()) return Fail(result_path + ": not valid JSON");
+    json result;
+    if (!coilsim::server::ReadJsonFile(result_path, "result file", &result, &error)) return Fail(error);
     std::vector<coilsim::physics::CoilCurve> coils;
     if (!coilsim::server::CoilsFromResult(c, result, &coils, &error)) return Fail(result_path + ": " + error);
     const json report = coilsim::server::MetricsReport(c, coils, metrics);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "child_process.h"
+#include "server_fixture.h"
 #include "terminal.h"
 #include "test_env.h"
 
@@ -27,7 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 constexpr int kDefaultDomain = 175;
-const std::string kCases = COILSIM_CASES_DIR;
 
 // A program on the slave side of a pty (forkpty). The test keeps its own
 // descriptor of the slave open, to read the terminal attributes after the
@@ -153,34 +153,15 @@ size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-class ControlTtyTest : public ::testing::Test {
+class ControlTtyTest : public ServerPerTest {
  protected:
-  void SetUp() override {
-    session_ = TestSession(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    domain_ = std::to_string(TestDomain(kDefaultDomain));
-  }
-  void StartServer() {
-    server_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{COILSIM_SERVER_PATH, "--case", kCases + "/free-helical.json", "--domain", domain_,
-                                 "--session", session_, "--no-session-log"},
-        "", ScratchPath(session_ + ".server.err"));
-    ASSERT_TRUE(server_->started()) << server_->error();
-  }
-  void TearDown() override {
-    if (server_) {
-      server_->Signal(SIGTERM);
-      server_->WaitExit(milliseconds(5000));
-    }
-  }
+  ControlTtyTest() : ServerPerTest(kDefaultDomain) {}
   std::vector<std::string> ControlArgs(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {COILSIM_CLI_PATH, "control", "--domain", domain_, "--session", session_,
                                      "--client-id", "tty-" + session_};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return argv;
   }
-
-  std::string session_, domain_;
-  std::unique_ptr<ChildProcess> server_;
 };
 
 TEST_F(ControlTtyTest, PushKeyDeploysTheCoilAndCtrlCLeavesTheTerminalSane) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "child_process.h"
+#include "server_fixture.h"
 #include "coilsim/dds_node.h"
 #include "coilsim/msg/coil_statePubSubTypes.h"
 #include "test_env.h"
@@ -25,7 +26,6 @@ namespace {
 
 using std::chrono::milliseconds;
 constexpr int kDefaultDomain = 175;
-const std::string kCases = COILSIM_CASES_DIR;
 const std::string kGestures = COILSIM_GESTURES_DIR;
 
 // Deployed length (m) of server/gestures/push-pause-pull.json at gesture time
@@ -44,25 +44,9 @@ struct Sample {
   bool paused;
 };
 
-class GestureClientTest : public ::testing::Test {
+class GestureClientTest : public ServerPerTest {
  protected:
-  void SetUp() override {
-    session_ = TestSession(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    domain_ = std::to_string(TestDomain(kDefaultDomain));
-  }
-  void StartServer() {
-    server_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{COILSIM_SERVER_PATH, "--case", kCases + "/free-helical.json", "--domain", domain_,
-                                 "--session", session_, "--no-session-log"},
-        "", ScratchPath(session_ + ".server.err"));
-    ASSERT_TRUE(server_->started()) << server_->error();
-  }
-  void TearDown() override {
-    if (server_) {
-      server_->Signal(SIGTERM);
-      server_->WaitExit(milliseconds(5000));
-    }
-  }
+  GestureClientTest() : ServerPerTest(kDefaultDomain) {}
   RunResult Gesture(const std::string& file, std::vector<std::string> extra, milliseconds timeout) {
     std::vector<std::string> argv = {COILSIM_CLI_PATH, "gesture", file, "--domain", domain_, "--session", session_,
                                      "--client-id", "gesture-" + session_};
@@ -78,8 +62,6 @@ class GestureClientTest : public ::testing::Test {
     return lines;
   }
 
-  std::string session_, domain_;
-  std::unique_ptr<ChildProcess> server_;
 };
 
 TEST_F(GestureClientTest, PushPausePullIsAcceptedAndDeploysAsItsClosedForm) {
