@@ -8,7 +8,8 @@
 #   5. the clinical metrics of the final coil and its simulated fluoroscopic
 #      view (coilsim-plan metrics); coilsim export: the recording as a VTK
 #      time series for ParaView;
-#   6. batch runs of the free-space default case and a gesture.
+#   6. the segmentation of a phantom angiography (coilsim-segment);
+#   7. batch runs of the free-space default case and a gesture.
 # Everything it writes goes under BUILD/demo/; the paths are printed at the end.
 set -euo pipefail
 build="${1:-build}"
@@ -54,6 +55,12 @@ grep -E '"(cesr|cesr_2d|packing_density|neck_coverage)"' "$out/metrics.json" | t
 echo "demo: the recording as VTK files"
 "$bin/coilsim" export "$out/session.mcap" --out "$out/vtk" --every 5
 
+echo "demo: segmentation of a phantom angiography (volume -> threshold -> marching cubes -> active surface -> sac)"
+"$bin/coilsim-segment" phantom --out "$out/phantom"
+# seed and neck plane of the default (sidewall) phantom, as phantom.json gives them
+"$bin/coilsim-segment" run --input "$out/phantom/volume.mha" --out "$out/segmentation" \
+  --seed 0,0,4.236 --neck-point 0,0,2.25 --neck-normal 0,0,1
+
 echo "demo: batch runs: the free-space default case, then a gesture"
 "$bin/coilsim-server" --batch --result "$out/result.json" 2>&1 | tail -2
 "$bin/coilsim-server" --batch --case server/cases/free-helical.json \
@@ -66,4 +73,5 @@ echo "  $out/session.jsonl     the server's session log (coilsim-server --replay
 echo "  $out/replay.json       the lockstep replay (matches_live)"
 echo "  $out/vtk/coil.pvd      the coil over time, with $out/vtk/wall.vtp (ParaView)"
 echo "  $out/fluoro.png        the simulated fluoroscopic view (front), $out/metrics.json its metrics"
+echo "  $out/segmentation/     wall.stl, sac.stl, morphology.json of the segmented phantom ($out/phantom/)"
 echo "  $out/result.json, $out/gesture.json   batch results"
