@@ -10,7 +10,8 @@ add_library(coilsim_client STATIC
   json_convert.cc
   live_link.cc
   monitor.cc
-  mcap.cc
+  mcap_writer.cc
+  mcap_reader.cc
   record.cc
   replay.cc
   export.cc
