@@ -135,6 +135,9 @@ double SignedWallDistance(const WallModel& wall, const std::vector<int>& candida
 constexpr double kParallelCosine = 0.966;
 constexpr double kLineContactOverlap = 0.6;
 constexpr double kLineContactTieM = 1e-9;  // m: a closest point this much nearer than both ends is kept as well
+// Two coil-coil contacts of neighbouring segment pairs at one spot are merged
+// only when their normals are within about 5 degrees.
+constexpr double kMergeNormalCosine = 0.996;
 
 // When the segment reaches the wall (crosses it or lies beyond it, which the
 // wall's indentation allows), its gap is that of its deepest point, not of
@@ -408,7 +411,10 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       c_spot.slip_m = relative;
       CompleteFrame(&c_spot);
       // Neighbouring segment pairs touching at one spot (near shared nodes)
-      // are one contact: keep the deeper (the two spots of this pair stay).
+      // with the same normal are one contact: keep the deeper (the two spots
+      // of this pair stay). Where the other coil bends at that node (a knee),
+      // the two normals differ and both constraints stay: one alone lets a
+      // correction push the segment into the other.
       bool merged = false;
       const double near = 0.5 * cm.rest_length_m[k];
       for (size_t e_index = 0; e_index < pair_first && e_index < d.contacts.size(); ++e_index) {
@@ -417,7 +423,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
             std::abs(e.other_element - c_spot.other_element) > 1) {
           continue;
         }
-        if ((PointOn(start, e.element, e.xi) - here).norm() < near) {
+        if ((PointOn(start, e.element, e.xi) - here).norm() < near && e.normal.dot(c_spot.normal) > kMergeNormalCosine) {
           if (c_spot.gap_m < e.gap_m) e = c_spot;
           merged = true;
           break;

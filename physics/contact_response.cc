@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "physics/collision.h"
 #include "physics/geometry.h"
@@ -88,7 +89,7 @@ void ApplyCorrection(const SimModel& model, SimData* data, const Eigen::Ref<cons
 // W is m x m; projected Gauss-Seidel on it (0 <= u _|_ r >= 0), from r = 0 (a
 // pass adds to what the main solve applied), in the scaled units of the main
 // solve, to the same natural-map tolerance.
-void NormalResponse(const SimModel& model, SimData* data) {
+double NormalResponse(const SimModel& model, SimData* data, double max_displacement_m) {
   SimData& d = *data;
   ContactStepStats& stats = d.contact_stats;
   const int m = static_cast<int>(d.contacts.size());
@@ -163,36 +164,39 @@ void NormalResponse(const SimModel& model, SimData* data) {
   stats.residual = res;
   stats.solver_status = res <= params.tolerance ? ContactSolverStatus::kConverged : ContactSolverStatus::kMaxIterations;
   r *= force_scale;
+  // The largest node displacement of the correction X r, scaled to the bound.
+  auto correction = d.correction.head(dofs);
+  correction.noalias() = x * r;
+  double moved = 0.0;
+  for (int i = 0; i < cm.node_count; ++i) moved = std::max(moved, correction.segment<3>(6 * i).norm());
+  if (moved > max_displacement_m) {
+    r *= max_displacement_m / moved;
+    moved = max_displacement_m;
+  }
   ApplyCorrection(model, data, x, r, [&](int a) -> Vec3 { return r[a] * d.contacts[a].normal; });
+  return moved;
 }
 
 }  // namespace
 
 void ContactResponse(const SimModel& model, SimData* data, bool frictionless) {
+  if (frictionless) {
+    ProjectionPass(model, data, std::numeric_limits<double>::infinity());
+    return;
+  }
   SimData& d = *data;
   ContactStepStats& stats = d.contact_stats;
   stats = ContactStepStats{};
   const int m = static_cast<int>(d.contacts.size());
   stats.count = m;
   if (m == 0) {
-    if (!frictionless) {
-      d.previous_contacts.clear();
-      d.previous_forces_n.clear();
-    }
+    d.previous_contacts.clear();
+    d.previous_forces_n.clear();
     return;
   }
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
   const int dofs = 6 * cm.node_count;
-  if (frictionless) {
-    for (const Contact& c : d.contacts) {
-      if (c.kind == ContactKind::kWall) ++stats.wall;
-      if (c.kind == ContactKind::kSelf) ++stats.self;
-      if (c.kind == ContactKind::kObstacle) ++stats.obstacle;
-    }
-    NormalResponse(model, data);
-    return;
-  }
   Stopwatch clock;
 
   // X_beta = C H_beta^T, three columns per contact.
@@ -296,6 +300,20 @@ void ContactResponse(const SimModel& model, SimData* data, bool frictionless) {
     d.timings.solve_s = solve_s;
     d.timings.correction_s = clock.Lap();
   }
+}
+
+double ProjectionPass(const SimModel& model, SimData* data, double max_displacement_m) {
+  SimData& d = *data;
+  ContactStepStats& stats = d.contact_stats;
+  stats = ContactStepStats{};
+  stats.count = static_cast<int>(d.contacts.size());
+  if (d.contacts.empty()) return 0.0;
+  for (const Contact& c : d.contacts) {
+    if (c.kind == ContactKind::kWall) ++stats.wall;
+    if (c.kind == ContactKind::kSelf) ++stats.self;
+    if (c.kind == ContactKind::kObstacle) ++stats.obstacle;
+  }
+  return NormalResponse(model, data, max_displacement_m);
 }
 
 double WallIndentation(const SimModel& model, const SimData& data, const Vec3& point, const Vec3& normal) {

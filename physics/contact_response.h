@@ -30,6 +30,15 @@ namespace coilsim::physics {
 // passes that remove what the single linearisation left of a penetration.
 void ContactResponse(const SimModel& model, SimData* data, bool frictionless = false);
 
+// One projection pass (the frictionless response above) whose correction is
+// scaled down, when needed, so that no node moves by more than
+// `max_displacement_m` (m). Returns the largest node displacement applied (m).
+// Where contacts press a segment from opposite sides (a coil squeezed between
+// a detached coil and the wall), the normal problem is nearly singular and its
+// forces large; the bound keeps such a pass from throwing the rest of the coil
+// deep into the wall (step.cc undoes a pass that made the overlap worse).
+double ProjectionPass(const SimModel& model, SimData* data, double max_displacement_m);
+
 // The wall's displacement (m, >= 0, away from the lumen) at `point`, whose
 // wall normal towards the lumen is `normal`, under this step's loads
 // (data.wall_load_*): sum_b g(|point - p_b|) / e  normal . f_b (eq. 5).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "physics/contact_response.h"
 #include "physics/free_motion.h"
@@ -59,6 +60,16 @@ bool IsFinite(const CoilData& coil) {
 
 }  // namespace
 
+const char* StepStatusName(StepStatus status) {
+  switch (status) {
+    case StepStatus::kOk: return "ok";
+    case StepStatus::kJammed: return "jammed";
+    case StepStatus::kFactorizationFailed: return "factorization-failed";
+    case StepStatus::kNonFinite: return "non-finite";
+  }
+  return "?";
+}
+
 void Step(const SimModel& model, const StepInput& input, SimData* data) {
   SimData& d = *data;
   CoilData& coil = d.coils[d.active_coil];
@@ -88,14 +99,48 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     // than the tolerance, whatever is within the tolerance of touching takes
     // part in the next frictionless pass (what touches keeps touching: taking
     // only the overlaps would push their neighbours in, pass after pass).
+    // A pass that leaves the overlap worse than before it (the normal problem
+    // nearly singular: a segment pressed from opposite sides) is undone and
+    // tried again with half its largest node displacement (ProjectionPass).
     int passes = 0;
     double worst = 0.0;
+    double accepted_worst = std::numeric_limits<double>::infinity();  // m, before the last accepted pass
+    double trust_m = std::numeric_limits<double>::infinity();         // m, bound of a pass's node displacement
+    double last_moved_m = 0.0;                                        // m, what the last pass moved
+    size_t loads_before = 0;
+    double indentation_before_m = 0.0;
+    // The contacts of a pass: whatever is within twice the last overlap of
+    // touching (at least the tolerance, at most the alarm distance), since a
+    // pass that removes an overlap of that size moves its neighbours by about
+    // as much: a narrower set lets a pass push in what the last one pushed
+    // out, pass after pass.
+    auto worst_overlap = [&] {
+      const double band_m = std::clamp(2.0 * accepted_worst, model.contact.projection_tolerance_m,
+                                       std::max(model.contact.projection_tolerance_m, model.contact.alarm_distance_m));
+      DetectCollisions(model, coil.pose, band_m, data, CandidateMode::kReuse);
+      double w = 0.0;
+      for (const Contact& c : d.contacts) w = std::max(w, -c.gap_m);
+      return w;
+    };
     for (;;) {
-      DetectCollisions(model, coil.pose, model.contact.projection_tolerance_m, data, CandidateMode::kReuse);
-      worst = 0.0;
-      for (const Contact& c : d.contacts) worst = std::max(worst, -c.gap_m);
+      worst = worst_overlap();
+      const bool worse = passes > 0 && worst > accepted_worst;
+      if (worse) {
+        coil = d.pass_start;
+        d.wall_load_point_m.resize(loads_before);
+        d.wall_load_force_n.resize(loads_before);
+        d.wall_indentation_max_m = indentation_before_m;
+        trust_m = 0.5 * last_moved_m;
+        ++d.counters.rejected_passes;
+        worst = worst_overlap();
+      }
+      if (passes > 0 && !worse) trust_m *= 2.0;  // accepted: the bound relaxes again
+      accepted_worst = worst;
       if (worst <= model.contact.projection_tolerance_m || passes >= model.contact.projection_passes) break;
-      ContactResponse(model, data, /*frictionless=*/true);
+      d.pass_start = coil;  // same sizes: no allocation after the first pass
+      loads_before = d.wall_load_point_m.size();
+      indentation_before_m = d.wall_indentation_max_m;
+      last_moved_m = ProjectionPass(model, data, trust_m);
       ++passes;
     }
     d.timings.passes_s = clock.Lap();

@@ -13,4 +13,7 @@ namespace coilsim::physics {
 void AdvanceCatheter(const SimModel& model, const StepInput& input, SimData* data);
 void Step(const SimModel& model, const StepInput& input, SimData* data);
 
+// "ok", "jammed", "factorization-failed", "non-finite".
+const char* StepStatusName(StepStatus status);
+
 }  // namespace coilsim::physics

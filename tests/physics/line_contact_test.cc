@@ -2,14 +2,21 @@
 // turns of a coil lying side by side touch along a line, so the pair gets a
 // contact at each end of the overlap (and at the closest point when the axes
 // are skew and come nearest between the ends), with the closed-form gaps;
-// crossing segments keep one contact at their closest point.
+// crossing segments keep one contact at their closest point. A segment
+// pressed into the knee of two neighbouring segments keeps a contact with
+// each arm (their normals differ); a bounded projection pass moves no node
+// further than its bound.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "physics/collision.h"
+#include "physics/contact_response.h"
+#include "physics/free_motion.h"
 #include "physics/sim.h"
 
 namespace coilsim::physics {
@@ -130,6 +137,88 @@ TEST(LineContact, CrossingSegmentsKeepOneContact) {
   ASSERT_EQ(points.size(), 1u);
   EXPECT_TRUE(Has(points, 0.5e-3, -5e-6));
   EXPECT_NEAR(std::abs(points[0].normal.z()), 1.0, 1e-12);
+}
+
+// Segments 8 and 9 form a knee at node 9 (the origin) in the plane z = 0,
+// their arms at +-phi from the +y axis; segment 0 runs along z through
+// (0, y0, 0), inside the knee. Its axis is y0 sin(phi) from each arm's axis,
+// the closest points y0 cos(phi) along each arm from the knee, the normals
+// (+-cos(phi), sin(phi), 0).
+void PlaceKnee(Scene* s, double phi, double y0) {
+  CoilPose& pose = s->data.coils[0].pose;
+  for (int i = 0; i <= 10; ++i) pose.x_m[i] = Vec3(0.0, 0.0, 1e-2 * (i + 1));  // the middle far away
+  pose.x_m[0] = Vec3(0.0, y0, -0.25e-3);
+  pose.x_m[1] = Vec3(0.0, y0, 0.25e-3);
+  pose.x_m[2] = Vec3(0.0, y0 + 3e-3, 0.25e-3);
+  pose.x_m[9] = Vec3::Zero();
+  pose.x_m[8] = kSeg * Vec3(-std::sin(phi), std::cos(phi), 0.0);
+  pose.x_m[10] = kSeg * Vec3(std::sin(phi), std::cos(phi), 0.0);
+  pose.x_m[7] = pose.x_m[8] + Vec3(-3e-3, 0.0, 0.0);
+}
+
+TEST(KneeContact, ASegmentInAKneeTouchesBothArms) {
+  Scene s;
+  Make(&s);
+  const double phi = 60.0 * M_PI / 180.0;
+  const double overlap = 10e-6;
+  PlaceKnee(&s, phi, (kD - overlap) / std::sin(phi));
+  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
+  ASSERT_EQ(s.data.contacts.size(), 2u);
+  bool arm8 = false, arm9 = false;
+  for (const Contact& c : s.data.contacts) {
+    EXPECT_EQ(c.kind, ContactKind::kSelf);
+    EXPECT_EQ(c.element, 0);
+    EXPECT_NEAR(c.gap_m, -overlap, 1e-9);
+    EXPECT_NEAR(c.normal.y(), std::sin(phi), 1e-9);
+    if (c.other_element == 8) {
+      arm8 = true;
+      EXPECT_NEAR(c.normal.x(), std::cos(phi), 1e-9);
+    }
+    if (c.other_element == 9) {
+      arm9 = true;
+      EXPECT_NEAR(c.normal.x(), -std::cos(phi), 1e-9);
+    }
+  }
+  EXPECT_TRUE(arm8 && arm9);
+}
+
+TEST(KneeContact, ANearlyStraightJointGivesOneContact) {
+  Scene s;
+  Make(&s);
+  // A 2 degree bend: both arms' contacts are the same constraint (normals
+  // 2 degrees apart), kept once, the deeper.
+  const double phi = 89.0 * M_PI / 180.0;
+  PlaceKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
+  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
+  ASSERT_EQ(s.data.contacts.size(), 1u);
+  EXPECT_NEAR(s.data.contacts[0].gap_m, -10e-6, 1e-9);
+}
+
+TEST(ProjectionPass, NoNodeMovesFurtherThanTheBound) {
+  Scene s;
+  Make(&s);
+  // The step's compliance: the matrix the free motion factorises.
+  ASSERT_EQ(FreeMotion(s.model, &s.data), StepStatus::kOk);
+  const double phi = 60.0 * M_PI / 180.0;
+  PlaceKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
+  const std::vector<Vec3> before = s.data.coils[0].pose.x_m;
+  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
+  ASSERT_EQ(s.data.contacts.size(), 2u);
+  const double bound = 2e-6;
+  const double moved = ProjectionPass(s.model, &s.data, bound);
+  EXPECT_NEAR(moved, bound, 1e-15);  // a 10 um overlap needs more: the bound binds
+  double largest = 0.0;
+  for (size_t i = 0; i < before.size(); ++i) largest = std::max(largest, (s.data.coils[0].pose.x_m[i] - before[i]).norm());
+  EXPECT_LE(largest, bound * (1.0 + 1e-9));
+  EXPECT_GT(largest, 0.5 * bound);
+
+  // Unbounded, the same pass removes the overlap (to first order) and moves
+  // segment 0 by more than the bound.
+  s.data.coils[0].pose.x_m = before;
+  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
+  EXPECT_GT(ProjectionPass(s.model, &s.data, std::numeric_limits<double>::infinity()), bound);
+  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
+  for (const Contact& c : s.data.contacts) EXPECT_GT(c.gap_m, -1e-6);
 }
 
 }  // namespace
