@@ -138,6 +138,9 @@ constexpr double kLineContactTieM = 1e-9;  // m: a closest point this much neare
 // Two coil-coil contacts of neighbouring segment pairs at one spot are merged
 // only when their normals are within about 5 degrees.
 constexpr double kMergeNormalCosine = 0.996;
+// A contact whose point's weight on the free nodes (linear shape functions,
+// both segments of a self-contact) is below this is left out (held_point).
+constexpr double kMinFreeWeight = 0.05;
 
 // When the segment reaches the wall (crosses it or lies beyond it, which the
 // wall's indentation allows), its gap is that of its deepest point, not of
@@ -234,6 +237,17 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
     if (c.gap_m < worst->gap_m) *worst = c;
   };
   auto segment_free = [&](int k) { return !(coil.held[k] && coil.held[k + 1]); };
+  // A contact point at a held node (within kMinFreeWeight of the segment)
+  // is the catheter's: the coil cannot move there (its compliance is zero or
+  // nearly so, which would ask for an unbounded force), so it is left out.
+  auto held_point = [&](const Contact& c) {
+    double free_weight = (coil.held[c.element] ? 0.0 : 1.0 - c.xi) + (coil.held[c.element + 1] ? 0.0 : c.xi);
+    if (c.kind == ContactKind::kSelf) {
+      free_weight += (coil.held[c.other_element] ? 0.0 : 1.0 - c.other_xi) +
+                     (coil.held[c.other_element + 1] ? 0.0 : c.other_xi);
+    }
+    return free_weight < kMinFreeWeight;
+  };
 
   // Wall contacts: one per segment, at its closest approach. The closest
   // points and the normal are taken at the start of the step, where the coil
@@ -301,6 +315,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       if (best.gap_m > max_gap_m) continue;
       best.slip_m = moved_point;
       CompleteFrame(&best);
+      if (held_point(best)) continue;
       // Two adjacent segments touching the wall near their shared node would
       // give two nearly identical constraints (W close to singular, slow
       // Gauss-Seidel): keep the deeper one.
@@ -410,6 +425,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       c_spot.gap_m = gap;
       c_spot.slip_m = relative;
       CompleteFrame(&c_spot);
+      if (held_point(c_spot)) continue;
       // Neighbouring segment pairs touching at one spot (near shared nodes)
       // with the same normal are one contact: keep the deeper (the two spots
       // of this pair stay). Where the other coil bends at that node (a knee),

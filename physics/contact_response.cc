@@ -129,6 +129,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
   }
   const double length_scale = cm.spec.primary_diameter_m;
   const double compliance_scale = w.diagonal().mean();
+  if (!(compliance_scale > 0.0 && std::isfinite(compliance_scale))) return 0.0;  // nothing can move (held_point, collision.cc)
   const double force_scale = length_scale / compliance_scale;
   auto r = d.contact_r.head(m);
   auto u = d.contact_u.head(m);
@@ -248,6 +249,7 @@ void ContactResponse(const SimModel& model, SimData* data, bool frictionless) {
   // Scaled units: lengths by d, forces by d / mean(diag W).
   const double length_scale = cm.spec.primary_diameter_m;
   const double compliance_scale = w.diagonal().mean();
+  if (!(compliance_scale > 0.0 && std::isfinite(compliance_scale))) return;  // nothing can move (held_point, collision.cc)
   const double force_scale = length_scale / compliance_scale;
   w /= compliance_scale;
   q /= length_scale;

@@ -5,7 +5,7 @@
 // crossing segments keep one contact at their closest point. A segment
 // pressed into the knee of two neighbouring segments keeps a contact with
 // each arm (their normals differ); a bounded projection pass moves no node
-// further than its bound.
+// further than its bound; a contact at nodes the catheter holds is left out.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -219,6 +219,38 @@ TEST(ProjectionPass, NoNodeMovesFurtherThanTheBound) {
   EXPECT_GT(ProjectionPass(s.model, &s.data, std::numeric_limits<double>::infinity()), bound);
   DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
   for (const Contact& c : s.data.contacts) EXPECT_GT(c.gap_m, -1e-6);
+}
+
+TEST(HeldContact, AContactAtANodeTheCatheterHoldsIsLeftOut) {
+  // Coil 1, detached, lies across the end of coil 0's first segment, right
+  // at node 1, d - 5 um above it; coil 0's nodes 1.. are held (in the
+  // catheter): the contact point has no free weight and is not a contact.
+  Scene s;
+  Make(&s);
+  s.model.coils.push_back(s.model.coils[0]);
+  std::string error;
+  ASSERT_TRUE(MakeSimData(s.model, CatheterPose{}, &s.data, &error)) << error;
+  const double z = kD - 5e-6;
+  CoilData& obstacle = s.data.coils[1];
+  obstacle.detached = true;
+  for (int i = 0; i <= 10; ++i) obstacle.pose.x_m[i] = Vec3(1e-3, -0.3e-3 - 0.5e-3 * (10 - i), z);
+  obstacle.pose.x_m[10] = Vec3(1e-3, 0.3e-3, z);
+  LoadCoil(s.model, 0, &s.data);
+  CoilData& coil = s.data.coils[0];
+  for (int i = 0; i <= 10; ++i) coil.pose.x_m[i] = Vec3(1e-3, 0.0, -0.5e-3 * (i - 1));  // from node 1 down -z
+  coil.pose.x_m[0] = Vec3(0.0, 0.0, 0.0);                                            // segment 0 along x
+  for (int i = 0; i <= 10; ++i) coil.held[i] = i >= 1;
+  DetectCollisions(s.model, coil.pose, s.model.contact.alarm_distance_m, &s.data);
+  EXPECT_TRUE(s.data.contacts.empty());
+  // Free, the same point is a contact with the detached coil, 5 um deep.
+  for (auto& h : coil.held) h = 0;
+  DetectCollisions(s.model, coil.pose, s.model.contact.alarm_distance_m, &s.data);
+  ASSERT_EQ(s.data.contacts.size(), 1u);
+  EXPECT_EQ(s.data.contacts[0].kind, ContactKind::kObstacle);
+  const Contact& c = s.data.contacts[0];  // at node 1: the end of segment 0 or the start of segment 1
+  EXPECT_TRUE((c.element == 0 && std::abs(c.xi - 1.0) < 1e-12) || (c.element == 1 && std::abs(c.xi) < 1e-12))
+      << c.element << " " << c.xi;
+  EXPECT_NEAR(s.data.contacts[0].gap_m, -5e-6, 1e-9);
 }
 
 }  // namespace
