@@ -136,8 +136,8 @@ constexpr double kParallelCosine = 0.966;
 constexpr double kLineContactOverlap = 0.6;
 constexpr double kLineContactTieM = 1e-9;  // m: a closest point this much nearer than both ends is kept as well
 // Two coil-coil contacts of neighbouring segment pairs at one spot are merged
-// only when their normals are within about 5 degrees.
-constexpr double kMergeNormalCosine = 0.996;
+// only when their normals are within about 25 degrees.
+constexpr double kMergeNormalCosine = 0.906;
 // A contact whose point's weight on the free nodes (linear shape functions,
 // both segments of a self-contact) is below this is left out (held_point).
 constexpr double kMinFreeWeight = 0.05;

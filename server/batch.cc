@@ -186,7 +186,8 @@ json RunBatch(const Case& c, const BatchOptions& options) {
                         {"factorization_failures", data.counters.factorization_failures},
                         {"non_finite_states", data.counters.non_finite_states},
                         {"jammed_steps", data.counters.jammed_steps},
-                        {"line_searches", data.counters.line_searches}};
+                        {"line_searches", data.counters.line_searches},
+                        {"rejected_passes", data.counters.rejected_passes}};
   result["rejected_commands"] = rejected;
   if (timeline_failed) {
     result["status"] = "writing the timeline " + options.timeline_path + " failed";
