@@ -82,23 +82,43 @@ void Subdivide(std::vector<Vector3d>* vertices, std::vector<Eigen::Vector3i>* fa
 
 bool Positive(double x) { return std::isfinite(x) && x > 0.0; }
 
-}  // namespace
+// The icosahedron subdivided `subdivisions` times, every vertex projected onto
+// the unit sphere (directions from the centre), faces oriented outwards.
+void UnitIcosphere(int subdivisions, std::vector<Vector3d>* directions, std::vector<Eigen::Vector3i>* faces) {
+  Icosahedron(directions, faces);
+  for (int s = 0; s < subdivisions; ++s) Subdivide(directions, faces);
+  for (Vector3d& v : *directions) v.normalize();
+}
 
-TriMesh MakeSphereSac(double inner_diameter_m, const Eigen::Vector3d& center_m, int subdivisions) {
-  TriMesh mesh;
-  if (!Positive(inner_diameter_m) || !center_m.allFinite() || subdivisions < 0 || subdivisions > 8) return mesh;
-  std::vector<Vector3d> vertices;
+// The unit icosphere under x -> center_m + semi_axes_m .* x (a positive
+// diagonal scaling keeps the faces' orientation).
+TriMesh ScaledIcosphere(const Vector3d& semi_axes_m, const Vector3d& center_m, int subdivisions) {
+  std::vector<Vector3d> directions;
   std::vector<Eigen::Vector3i> faces;
-  Icosahedron(&vertices, &faces);
-  for (int s = 0; s < subdivisions; ++s) Subdivide(&vertices, &faces);
-  const double radius_m = 0.5 * inner_diameter_m;
-  mesh.vertices_m.resize(static_cast<Eigen::Index>(vertices.size()), 3);
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    mesh.vertices_m.row(static_cast<Eigen::Index>(i)) = (center_m + radius_m * vertices[i].normalized()).transpose();
+  UnitIcosphere(subdivisions, &directions, &faces);
+  TriMesh mesh;
+  mesh.vertices_m.resize(static_cast<Eigen::Index>(directions.size()), 3);
+  for (size_t i = 0; i < directions.size(); ++i) {
+    mesh.vertices_m.row(static_cast<Eigen::Index>(i)) = (center_m + semi_axes_m.cwiseProduct(directions[i])).transpose();
   }
   mesh.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t f = 0; f < faces.size(); ++f) mesh.triangles.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
   return mesh;
+}
+
+}  // namespace
+
+TriMesh MakeSphereSac(double inner_diameter_m, const Eigen::Vector3d& center_m, int subdivisions) {
+  if (!Positive(inner_diameter_m) || !center_m.allFinite() || subdivisions < 0 || subdivisions > 8) return TriMesh();
+  return ScaledIcosphere(Vector3d::Constant(0.5 * inner_diameter_m), center_m, subdivisions);
+}
+
+TriMesh MakeEllipsoidSac(const Eigen::Vector3d& inner_axes_m, const Eigen::Vector3d& center_m, int subdivisions) {
+  if (!Positive(inner_axes_m.x()) || !Positive(inner_axes_m.y()) || !Positive(inner_axes_m.z()) ||
+      !center_m.allFinite() || subdivisions < 0 || subdivisions > 8) {
+    return TriMesh();
+  }
+  return ScaledIcosphere(0.5 * inner_axes_m, center_m, subdivisions);
 }
 
 SidewallPhantom MakeSidewallAneurysm(const SidewallParams& p) {

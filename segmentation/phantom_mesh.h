@@ -26,6 +26,23 @@ struct NeckPlane {
 // the diameter is not positive and finite or subdivisions is outside [0, 8].
 TriMesh MakeSphereSac(double inner_diameter_m, const Eigen::Vector3d& center_m, int subdivisions);
 
+// A closed ellipsoid with inner diameters inner_axes_m = (a, b, c) along the
+// x, y and z axes of W, centred at center_m: the unit icosphere of
+// MakeSphereSac (same counts, same topology) mapped by
+//   x -> center_m + (a/2, b/2, c/2) .* x,
+// so every vertex lies on the ellipsoid (x/(a/2))^2 + (y/(b/2))^2 + (z/(c/2))^2 = 1
+// and, for s >= 1, there are vertices at the six poles (+-a/2, 0, 0), ... .
+// The map is linear, so it multiplies every volume by abc/8: the mesh's
+// volume falls short of pi/6 abc by exactly the unit icosphere's relative
+// deficit (0.2165 % at s = 4, 0.86 % at s = 3), whatever the axes. A bound:
+// the cone from the centre over a face with circumradius rho (on the unit
+// sphere) holds the part of its solid angle within sqrt(1 - rho^2) of the
+// centre, so the deficit is at most 1 - (1 - rho_max^2)^(3/2). Triangles are
+// stretched by the axis ratio (up to c/a along z). Returns an empty mesh when
+// an axis is not positive and finite, the centre is not finite or
+// subdivisions is outside [0, 8].
+TriMesh MakeEllipsoidSac(const Eigen::Vector3d& inner_axes_m, const Eigen::Vector3d& center_m, int subdivisions);
+
 // A saccular sidewall aneurysm: a straight parent vessel along the x axis
 // (centred at the origin) with a spherical sac above it (towards +z).
 //

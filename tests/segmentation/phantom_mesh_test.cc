@@ -1,9 +1,12 @@
 #include "segmentation/phantom_mesh.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "segmentation/mesh_check.h"
@@ -62,6 +65,86 @@ TEST(SphereSac, InvalidInputGivesEmptyMesh) {
   EXPECT_EQ(MakeSphereSac(-1.0, Eigen::Vector3d::Zero(), 2).triangles.rows(), 0);
   EXPECT_EQ(MakeSphereSac(1e-3, Eigen::Vector3d::Zero(), -1).triangles.rows(), 0);
   EXPECT_EQ(MakeSphereSac(1e-3, Eigen::Vector3d::Zero(), 9).triangles.rows(), 0);
+}
+
+TEST(EllipsoidSac, CountsAndTopology) {
+  const Eigen::Vector3d axes_m(5e-3, 5e-3, 8e-3);
+  for (int s = 0; s <= 5; ++s) {
+    const TriMesh mesh = MakeEllipsoidSac(axes_m, Eigen::Vector3d::Zero(), s);
+    const int four_s = 1 << (2 * s);
+    EXPECT_EQ(mesh.triangles.rows(), 20 * four_s) << s;
+    EXPECT_EQ(mesh.vertices_m.rows(), 10 * four_s + 2) << s;
+    const MeshReport r = CheckMesh(mesh);
+    EXPECT_TRUE(r.closed) << s;
+    EXPECT_TRUE(r.edge_manifold) << s;
+    EXPECT_TRUE(r.consistently_oriented) << s;
+    EXPECT_TRUE(r.IsClosedOutwardWall()) << s;  // also: outward (positive volume), valid indices
+    EXPECT_EQ(r.euler_characteristic, 2) << s;
+    EXPECT_EQ(r.degenerate_triangle_count, 0) << s;
+  }
+}
+
+// Volume against the closed form pi/6 abc. The mesh is the unit icosphere
+// under the linear map diag(a/2, b/2, c/2), which multiplies every volume by
+// abc/8, so the relative deficit is the unit icosphere's. That one is bounded
+// without estimates: with the origin at the centre the mesh volume is the sum
+// of the tetrahedra (0, face); each lies inside the unit ball and holds the
+// part of its solid angle Omega_f within d_f = sqrt(1 - rho_f^2) of the
+// centre (d_f: distance of the face's plane, rho_f: its circumradius), and
+// the solid angles tile the sphere, so
+//   (4/3 pi) (1 - rho_max^2)^(3/2) <= V_unit <= 4/3 pi.
+TEST(EllipsoidSac, VerticesOnTheEllipsoidAndVolume) {
+  const Eigen::Vector3d axes_m(5e-3, 5e-3, 8e-3);
+  const Eigen::Vector3d semi_m = 0.5 * axes_m;
+  const Eigen::Vector3d center_m(1e-3, -2e-3, 0.5e-3);
+  const double exact = kPi / 6.0 * axes_m.prod();
+  for (int s = 1; s <= 5; ++s) {
+    const TriMesh mesh = MakeEllipsoidSac(axes_m, center_m, s);
+    ASSERT_EQ(mesh.triangles.rows(), 20 << (2 * s));
+    std::vector<Eigen::Vector3d> unit(static_cast<size_t>(mesh.vertices_m.rows()));
+    for (Eigen::Index i = 0; i < mesh.vertices_m.rows(); ++i) {
+      unit[i] = (mesh.vertices_m.row(i).transpose() - center_m).cwiseQuotient(semi_m);
+      EXPECT_NEAR(unit[i].squaredNorm(), 1.0, 1e-12) << i;  // on the ellipsoid
+    }
+    double rho_max = 0.0;
+    for (Eigen::Index f = 0; f < mesh.triangles.rows(); ++f) {
+      const Eigen::Vector3d& p = unit[mesh.triangles(f, 0)];
+      const Eigen::Vector3d& q = unit[mesh.triangles(f, 1)];
+      const Eigen::Vector3d& w = unit[mesh.triangles(f, 2)];
+      const double twice_area = (q - p).cross(w - p).norm();
+      rho_max = std::max(rho_max, (q - p).norm() * (w - q).norm() * (p - w).norm() / (2.0 * twice_area));
+    }
+    const double bound = 1.0 - std::pow(1.0 - rho_max * rho_max, 1.5);
+    const MeshReport report = CheckMesh(mesh);
+    const double deficit = (exact - report.signed_volume_m3) / exact;
+    std::cout << "ellipsoid 5 x 5 x 8 mm, s=" << s << ": volume deficit " << 100 * deficit << " %, bound "
+              << 100 * bound << " % (rho_max " << rho_max << ")\n";
+    EXPECT_GT(deficit, 0.0) << s;  // inscribed
+    EXPECT_LE(deficit, bound) << s;
+    // The bounding box: vertices at the six poles.
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(report.bbox_min_m[k], center_m[k] - semi_m[k], 1e-15) << s << " " << k;
+      EXPECT_NEAR(report.bbox_max_m[k], center_m[k] + semi_m[k], 1e-15) << s << " " << k;
+    }
+  }
+  // The case files' default (s = 4) is the coarsest level whose volume is
+  // within 0.5 % of the closed form: the deficit falls about fourfold per level
+  // (0.86 % at s = 3).
+  const double deficit4 = (exact - CheckMesh(MakeEllipsoidSac(axes_m, center_m, 4)).signed_volume_m3) / exact;
+  const double deficit3 = (exact - CheckMesh(MakeEllipsoidSac(axes_m, center_m, 3)).signed_volume_m3) / exact;
+  EXPECT_LT(deficit4, 0.005);
+  EXPECT_GT(deficit3, 0.005);
+}
+
+TEST(EllipsoidSac, InvalidInputGivesEmptyMesh) {
+  const Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  EXPECT_EQ(MakeEllipsoidSac(Eigen::Vector3d(5e-3, 0.0, 8e-3), c, 2).triangles.rows(), 0);
+  EXPECT_EQ(MakeEllipsoidSac(Eigen::Vector3d(-5e-3, 5e-3, 8e-3), c, 2).triangles.rows(), 0);
+  EXPECT_EQ(MakeEllipsoidSac(Eigen::Vector3d(5e-3, 5e-3, std::nan("")), c, 2).triangles.rows(), 0);
+  EXPECT_EQ(MakeEllipsoidSac(Eigen::Vector3d(5e-3, 5e-3, HUGE_VAL), c, 2).triangles.rows(), 0);
+  EXPECT_EQ(MakeEllipsoidSac(Eigen::Vector3d(5e-3, 5e-3, 8e-3), Eigen::Vector3d(0.0, HUGE_VAL, 0.0), 2).triangles.rows(), 0);
+  EXPECT_EQ(MakeEllipsoidSac(Eigen::Vector3d(5e-3, 5e-3, 8e-3), c, -1).triangles.rows(), 0);
+  EXPECT_EQ(MakeEllipsoidSac(Eigen::Vector3d(5e-3, 5e-3, 8e-3), c, 9).triangles.rows(), 0);
 }
 
 // The default phantom, built once for all tests below.
