@@ -151,6 +151,15 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
     c.wall.center_m = 1e-3 * r.Vector(wall, "center_mm", "case.wall", Vec3::Zero());
     c.wall.subdivisions = static_cast<int>(r.Number(wall, "subdivisions", "case.wall", 4.0));
     if (r.ok() && (c.wall.subdivisions < 1 || c.wall.subdivisions > 7)) r.Fail("case.wall.subdivisions must be 1..7");
+  } else if (kind == "ellipsoid") {
+    c.wall.kind = WallKind::kEllipsoid;
+    c.wall.inner_axes_m = 1e-3 * r.Vector(wall, "inner_axes_mm", "case.wall", std::nullopt);
+    if (r.ok() && !(c.wall.inner_axes_m.array() > 0.0).all()) {
+      r.Fail("case.wall.inner_axes_mm must be three positive diameters [x, y, z] in mm");
+    }
+    c.wall.center_m = 1e-3 * r.Vector(wall, "center_mm", "case.wall", Vec3::Zero());
+    c.wall.subdivisions = static_cast<int>(r.Number(wall, "subdivisions", "case.wall", 4.0));
+    if (r.ok() && (c.wall.subdivisions < 1 || c.wall.subdivisions > 7)) r.Fail("case.wall.subdivisions must be 1..7");
   } else if (kind == "sidewall") {
     c.wall.kind = WallKind::kSidewall;
     c.wall.vessel_radius_m = 1e-3 * r.Number(wall, "vessel_radius_mm", "case.wall", 2.0);
@@ -170,7 +179,8 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
       r.Fail("case.wall.units must be \"mm\" or \"m\"");
     }
   } else if (r.ok()) {
-    r.Fail("case.wall.kind must be \"none\", \"sphere\", \"sidewall\" or \"mesh\", got \"" + kind + "\"");
+    r.Fail("case.wall.kind must be \"none\", \"sphere\", \"ellipsoid\", \"sidewall\" or \"mesh\", got \"" + kind +
+           "\"");
   }
   c.wall.compliance.elasticity_pa = r.Number(wall, "elasticity_pa", "case.wall", c.wall.compliance.elasticity_pa);
   c.wall.compliance.falloff_m = 1e-3 * r.Number(wall, "falloff_mm", "case.wall", 1e3 * c.wall.compliance.falloff_m);

@@ -13,19 +13,20 @@
 
 namespace coilsim::server {
 
-enum class WallKind { kNone, kSphere, kSidewall, kMesh };
+enum class WallKind { kNone, kSphere, kEllipsoid, kSidewall, kMesh };
 
 struct WallSpec {
   WallKind kind = WallKind::kNone;
-  double inner_diameter_m = 0.0;                   // m, sphere
-  physics::Vec3 center_m = physics::Vec3::Zero();  // m, sphere centre in W
-  int subdivisions = 4;                            // 1, sphere: icosphere subdivisions (20 * 4^s triangles)
-  double vessel_radius_m = 2e-3;                   // m, sidewall: parent vessel radius
-  double vessel_length_m = 20e-3;                  // m, sidewall: parent vessel length (along x)
-  double sac_diameter_m = 6e-3;                    // m, sidewall: sac diameter
-  double neck_diameter_m = 4e-3;                   // m, sidewall: neck length along the vessel
-  std::string mesh_path;                           // mesh file (kind mesh)
-  double mesh_unit_m = 1e-3;                       // m per file unit
+  double inner_diameter_m = 0.0;                       // m, sphere
+  physics::Vec3 inner_axes_m = physics::Vec3::Zero();  // m, ellipsoid: inner diameters along x, y, z of W
+  physics::Vec3 center_m = physics::Vec3::Zero();      // m, sphere / ellipsoid centre in W
+  int subdivisions = 4;                                // 1, sphere / ellipsoid: icosphere levels (20 * 4^s triangles)
+  double vessel_radius_m = 2e-3;                       // m, sidewall: parent vessel radius
+  double vessel_length_m = 20e-3;                      // m, sidewall: parent vessel length (along x)
+  double sac_diameter_m = 6e-3;                        // m, sidewall: sac diameter
+  double neck_diameter_m = 4e-3;                       // m, sidewall: neck length along the vessel
+  std::string mesh_path;                               // mesh file (kind mesh)
+  double mesh_unit_m = 1e-3;                           // m per file unit
   physics::WallCompliance compliance;
 };
 

@@ -32,6 +32,14 @@ bool BuildWall(bool neck_given, Case* c, std::string* error) {
       }
       mesh = segmentation::MakeSphereSac(c->wall.inner_diameter_m, c->wall.center_m, c->wall.subdivisions);
       break;
+    case WallKind::kEllipsoid:
+      mesh = segmentation::MakeEllipsoidSac(c->wall.inner_axes_m, c->wall.center_m, c->wall.subdivisions);
+      if (mesh.triangles.rows() == 0) {
+        *error = "case.wall: the ellipsoid needs positive, finite inner_axes_mm, a finite center_mm and "
+                 "subdivisions 1..7";
+        return false;
+      }
+      break;
     case WallKind::kSidewall: {
       segmentation::SidewallParams p;
       p.vessel_radius_m = c->wall.vessel_radius_m;

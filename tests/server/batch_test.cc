@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <fstream>
@@ -222,6 +223,68 @@ TEST(Batch, DeploymentIntoASphereStaysInside) {
     if (radius > limit) ++outside;
   }
   EXPECT_EQ(outside, 0);
+}
+
+TEST(CaseFile, EllipsoidWallLoads) {
+  json j = FreeCase();
+  j["wall"] = {{"kind", "ellipsoid"}, {"inner_axes_mm", {5, 6, 8}}, {"center_mm", {1, 0, -2}}, {"subdivisions", 3}};
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(j, ".", &c, &error)) << error;
+  EXPECT_EQ(c.wall.kind, WallKind::kEllipsoid);
+  EXPECT_DOUBLE_EQ(c.wall.inner_axes_m.x(), 5e-3);
+  EXPECT_DOUBLE_EQ(c.wall.inner_axes_m.y(), 6e-3);
+  EXPECT_DOUBLE_EQ(c.wall.inner_axes_m.z(), 8e-3);
+  EXPECT_DOUBLE_EQ(c.wall.center_m.z(), -2e-3);
+  EXPECT_EQ(c.wall_mesh.triangles.size(), 20u * 64u);
+  ASSERT_NE(c.model.wall, nullptr);
+  double z_min = 1.0, z_max = -1.0;
+  for (const physics::Vec3& v : c.wall_mesh.vertices_m) {
+    z_min = std::min(z_min, v.z());
+    z_max = std::max(z_max, v.z());
+  }
+  EXPECT_NEAR(z_min, -6e-3, 1e-15);  // the poles of the long axis
+  EXPECT_NEAR(z_max, 2e-3, 1e-15);
+  j["wall"].erase("subdivisions");
+  ASSERT_TRUE(ParseCase(j, ".", &c, &error)) << error;
+  EXPECT_EQ(c.wall.subdivisions, 4);  // the default, as for the sphere
+}
+
+TEST(CaseFile, BadEllipsoidWallsSayWhatIsWrong) {
+  struct Bad {
+    json wall;
+    const char* mentions;
+  };
+  const Bad bad[] = {
+      {{{"kind", "ellipsoid"}}, "case.wall.inner_axes_mm is required"},
+      {{{"kind", "ellipsoid"}, {"inner_axes_mm", {5, -5, 8}}}, "inner_axes_mm must be three positive"},
+      {{{"kind", "ellipsoid"}, {"inner_axes_mm", {5, 0, 8}}}, "inner_axes_mm must be three positive"},
+      {{{"kind", "ellipsoid"}, {"inner_axes_mm", {5, 8}}}, "inner_axes_mm must be an array of 3 numbers"},
+      {{{"kind", "ellipsoid"}, {"inner_axes_mm", {5, "5", 8}}}, "inner_axes_mm must be an array of 3 numbers"},
+      {{{"kind", "ellipsoid"}, {"inner_axes_mm", 5}}, "inner_axes_mm must be an array of 3 numbers"},
+      {{{"kind", "ellipsoid"}, {"inner_axes_mm", {5, 5, 8}}, {"subdivisions", 0}}, "subdivisions must be 1..7"},
+      {{{"kind", "ellipsoid"}, {"inner_axes_mm", {5, 5, 8}}, {"center_mm", {0, 0}}}, "center_mm"},
+      {{{"kind", "ellipsoid"}, {"inner_diameter_mm", 5}}, "inner_axes_mm is required"},
+      {{{"kind", "ellipse"}, {"inner_axes_mm", {5, 5, 8}}}, "\"ellipsoid\""},
+  };
+  for (const Bad& b : bad) {
+    json j = FreeCase();
+    j["wall"] = b.wall;
+    Case c;
+    std::string error;
+    EXPECT_FALSE(ParseCase(j, ".", &c, &error)) << b.wall.dump();
+    EXPECT_NE(error.find(b.mentions), std::string::npos) << error;
+  }
+  // Non-finite axes (a JSON file cannot hold them: the parser rejects 1e999,
+  // but a json value built in code can).
+  for (const double bad_axis : {HUGE_VAL, std::nan("")}) {
+    json j = FreeCase();
+    j["wall"] = {{"kind", "ellipsoid"}, {"inner_axes_mm", {5.0, 5.0, bad_axis}}};
+    Case c;
+    std::string error;
+    EXPECT_FALSE(ParseCase(j, ".", &c, &error));
+    EXPECT_NE(error.find("inner_axes_mm must be finite"), std::string::npos) << error;
+  }
 }
 
 TEST(CaseFile, BadWallsAreRejected) {
