@@ -287,6 +287,38 @@ TEST(CaseFile, BadEllipsoidWallsSayWhatIsWrong) {
   }
 }
 
+// The ellipsoid Table 1 cases (docs/metrics.md) are the sphere5 cases in
+// another sac: the same coil, run and contact settings; only the name, the
+// description, the wall, the neck plane (at the bottom pole) and the catheter
+// tip differ, and the tip starts inside the sac.
+TEST(CaseFile, EllipsoidCasesAreTheSphere5CasesInAnotherSac) {
+  for (const char* coil : {"3d", "helical"}) {
+    const std::string dir = COILSIM_CASES_DIR;
+    json sphere, ellipsoid;
+    std::string error;
+    ASSERT_TRUE(ReadJsonFile(dir + "/sphere5-" + coil + ".json", "case file", &sphere, &error)) << error;
+    ASSERT_TRUE(ReadJsonFile(dir + "/ellipsoid-" + coil + ".json", "case file", &ellipsoid, &error)) << error;
+    for (const char* key : {"name", "description", "wall", "neck"}) {
+      sphere.erase(key);
+      ellipsoid.erase(key);
+    }
+    sphere["catheter"].erase("tip_mm");
+    const json tip_mm = ellipsoid["catheter"]["tip_mm"];
+    ellipsoid["catheter"].erase("tip_mm");
+    EXPECT_EQ(sphere, ellipsoid) << coil << ": " << json::diff(sphere, ellipsoid).dump();
+
+    Case c;
+    ASSERT_TRUE(LoadCase(dir + "/ellipsoid-" + coil + ".json", &c, &error)) << error;
+    ASSERT_EQ(c.wall.kind, WallKind::kEllipsoid);
+    const physics::Vec3 u = (c.tip.tip_position_m - c.wall.center_m).cwiseQuotient(0.5 * c.wall.inner_axes_m);
+    EXPECT_LT(u.squaredNorm(), 1.0) << coil << ": the catheter tip must start inside the sac";
+    EXPECT_EQ(tip_mm.size(), 3u);
+    // The neck plane touches the bottom pole of the long axis (z), normal into the sac.
+    EXPECT_NEAR(c.neck.point_m.z(), c.wall.center_m.z() - 0.5 * c.wall.inner_axes_m.z(), 1e-15);
+    EXPECT_NEAR(c.neck.normal.z(), 1.0, 1e-15);
+  }
+}
+
 TEST(CaseFile, BadWallsAreRejected) {
   json j = FreeCase();
   j["wall"] = {{"kind", "mesh"}, {"file", "/nonexistent/wall.stl"}, {"units", "mm"}};

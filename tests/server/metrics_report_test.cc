@@ -56,6 +56,48 @@ TEST(MetricsReport, EquatorialRingInTheSphereCase) {
   EXPECT_EQ(m["cesr_per_coil"].size(), 1u);
 }
 
+// The shipped ellipsoid case (5 x 5 x 8 mm, long axis z, neck plane at the
+// bottom pole): the sac volume against pi/6 abc within 0.5 % at the case's
+// subdivision level (the inscribed mesh falls short by 0.22 % at s = 4,
+// tests/segmentation/phantom_mesh_test.cc), dome height and width against the
+// axes, and the same equatorial ring as above (the equator is a circle of
+// radius a/2 in the plane z = 0) covering the band where the wall is within
+// R = d/2 + delta of it.
+TEST(MetricsReport, EllipsoidCaseSacAndEquatorialRing) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(LoadCase(std::string(COILSIM_CASES_DIR) + "/ellipsoid-3d.json", &c, &error)) << error;
+  const double a = 5e-3, b = 5e-3, h = 8e-3, d = 0.254e-3;
+  const double rho = 0.5 * a - 0.5 * d;
+  MetricsOptions options;
+  const json m = MetricsReport(c, {Ring(rho, d, 400)}, options);
+  const double exact = M_PI / 6.0 * a * b * h;
+  const double volume = m["metrics"]["sac_volume_m3"].get<double>();
+  EXPECT_NEAR(volume / exact, 1.0, 5e-3);
+  EXPECT_LT(volume, exact);  // inscribed
+  EXPECT_NEAR(m["metrics"]["dome_height_m"].get<double>(), h, 1e-9);
+  // The width is searched over directions 1 degree apart; the equator is a circle.
+  EXPECT_NEAR(m["metrics"]["dome_width_m"].get<double>(), a, 0.01 * a);
+  EXPECT_TRUE(m["neck_coverage"].is_null());  // closed: the plane touches the pole
+  EXPECT_NEAR(m["packing_density"].get<double>(), M_PI * 0.25 * d * d * 2.0 * M_PI * rho / volume,
+              1e-3 * m["packing_density"].get<double>());
+  // Covered band: the wall points of the meridian ellipse (r, z) = (a/2 cos t, h/2 sin t)
+  // within R of the ring (rho, 0); its area by the surface-of-revolution integral
+  // 2 pi r ds, over the closed-form ellipsoid area (numerical quadrature, fine steps).
+  const double R = 0.5 * d + options.params.coverage_distance_m;
+  const int n = 200000;
+  double covered = 0.0, total = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double t = -0.5 * M_PI + M_PI * (k + 0.5) / n;
+    const double r = 0.5 * a * std::cos(t), z = 0.5 * h * std::sin(t);
+    const double ds = std::hypot(0.5 * a * std::sin(t), 0.5 * h * std::cos(t)) * M_PI / n;
+    const double band = 2.0 * M_PI * r * ds;
+    total += band;
+    if (std::hypot(r - rho, z) <= R) covered += band;
+  }
+  EXPECT_NEAR(m["cesr"].get<double>() / (covered / total), 1.0, 0.02);
+}
+
 TEST(MetricsReport, UndeployedCoilAndFreeSpaceGiveZeroOrNull) {
   const Case c = SphereCase();
   physics::SimData data;
