@@ -93,6 +93,9 @@ def summarise(rows):
         # simulated time of the rows (paused steps have none): steps x h
         "sim_s": len(rows) * float(rows[0]["sim_time_s"]) / max(int(rows[0]["step"]), 1),
         "pen_max_um": 1e6 * max(max(float(r["max_wall_penetration_m"]), float(r["max_self_penetration_m"])) for r in rows),
+        # (timelines before the status column count no jam)
+        "jammed": sum(1 for r in rows if r.get("status") == "jammed"),
+        "obstacle_median": statistics.median(int(float(r.get("obstacle_contacts") or 0)) for r in rows),
     }
     if rows[0].get("passes_ms") not in (None, ""):
         out["stages"] = {k: sum(float(r[k]) for r in rows) / len(rows) for k, _ in STAGES}
@@ -127,6 +130,16 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   Nearly parallel coil-coil segments get a line contact (both ends of their overlap, and the closest
   point of skew axes), which the single closest point did not hold.
 - Together: the step at 82 mm deployed went from 121 ms to about 16-25 ms (one run each, loaded machine).
+- **The five-coil embolization** (later the same day). The second coil jammed for good at 77.7 mm:
+  every step left an overlap above 5 um after 60 passes and was undone, up to 1.6 s a step. Traced
+  pass by pass: (1) a segment pressed into a knee of the detached coil had one contact (neighbouring
+  pairs at one spot were merged whatever their normals), so every pass pushed it into the other arm;
+  they are now merged only within 25 degrees (`tests/physics/line_contact_test.cc`, KneeContact);
+  (2) where contacts press a segment from opposite sides a pass's forces are huge and it threw the
+  rest of the coil up to 1 mm into the wall: a pass that leaves the overlap worse is undone and tried
+  again with half its largest node displacement (ProjectionPass); (3) a detached coil across the
+  catheter's mouth gave a contact at held nodes, with zero compliance: non-finite, every step of the
+  fourth coil undone; such contacts are left out (HeldContact).
 
 What is left: at full deployment (150-220 contacts) the cost is spread over the compliance X = C H^T
 (O(N m), already at several GFlop/s), the dense Gauss-Seidel (O(m^2) per sweep, often hundreds of
@@ -213,22 +226,27 @@ def main():
                if load_json(os.path.join(bench, 'embolization-7mm.result.json'))
                else "no result file: the run was stopped before its end (see the coil table)."))
         add("")
-        add("| coil | steps | median ms | p90 ms | p99 ms | steps/s (1 / mean) | contacts median / max | max overlap |")
-        add("|---|---|---|---|---|---|---|---|")
+        add("| coil | steps | median ms | p90 ms | p99 ms | steps/s (1 / mean) | contacts median / max | of them with detached coils (median) | jammed steps | max overlap |")
+        add("|---|---|---|---|---|---|---|---|---|---|")
         for coil in sorted({int(r["active_coil"]) for r in rows}):
             part = [r for r in rows if int(r["active_coil"]) == coil]
             c_ = summarise(part)
             add(f"| {coil} ({200 * (coil + 1)} beams in the sac) | {c_['steps']} | {c_['median']:.2f} | {c_['p90']:.2f} | "
                 f"{c_['p99']:.2f} | {1e3 / c_['mean']:.0f} | {c_['contacts_median']:.0f} / {c_['contacts_max']} | "
-                f"{c_['pen_max_um']:.1f} um |")
+                f"{c_['obstacle_median']:.0f} | {c_['jammed']} | {c_['pen_max_um']:.1f} um |")
         add("")
-        if not load_json(os.path.join(bench, "embolization-7mm.result.json")):
-            add("In the run measured on 2026-12-13 the second coil jammed at 77.7 mm deployed: pressed between "
-                "the first coil, a fixed obstacle, and the wall, every step left an overlap above 5 um after its "
-                "60 projection passes and was undone (up to 1.6 s a step), so it made no progress and the run "
-                "was stopped by hand at 9.8 s of simulated time. Until then the first coil (200 beams) ran at a "
-                "median of 6 ms a step with overlaps of at most 1.0 um. Detached coils as rigid obstacles are the "
-                "model's limit here: a real coil would push the earlier ones aside.")
+        result = load_json(os.path.join(bench, "embolization-7mm.result.json"))
+        if result:
+            dens = result.get("cumulative_packing_density") or []
+            rejected = result.get("rejected_commands") or []
+            add(f"Result: deployed {1e3 * (result.get('deployed_length_m') or 0):.1f} mm of the last coil; "
+                f"cumulative packing density after each coil "
+                + ", ".join(f"{100 * x:.1f} %" for x in dens)
+                + f"; gesture commands rejected: {len(rejected)}"
+                + (" (" + "; ".join(rejected) + ")" if rejected else "") + ".")
+            add("")
+        else:
+            add("No result file: the run was stopped before its end.")
             add("")
     h1 = summaries.get("sphere-3d-h1ms")
     if h1:
