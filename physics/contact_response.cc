@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "physics/collision.h"
 #include "physics/geometry.h"
@@ -180,11 +179,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
 
 }  // namespace
 
-void ContactResponse(const SimModel& model, SimData* data, bool frictionless) {
-  if (frictionless) {
-    ProjectionPass(model, data, std::numeric_limits<double>::infinity());
-    return;
-  }
+void ContactResponse(const SimModel& model, SimData* data) {
   SimData& d = *data;
   ContactStepStats& stats = d.contact_stats;
   stats = ContactStepStats{};

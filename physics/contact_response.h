@@ -25,12 +25,12 @@
 
 namespace coilsim::physics {
 
-// `frictionless` solves the normal problem only (one column of X per
-// contact, scalar projected Gauss-Seidel from zero force): the projection
-// passes that remove what the single linearisation left of a penetration.
-void ContactResponse(const SimModel& model, SimData* data, bool frictionless = false);
+// The step's Signorini-Coulomb response on d.contacts (the main solve).
+void ContactResponse(const SimModel& model, SimData* data);
 
-// One projection pass (the frictionless response above) whose correction is
+// One projection pass: the normal problem only (one column of X per
+// contact, scalar projected Gauss-Seidel from zero force), which removes
+// what the single linearisation left of a penetration; its correction is
 // scaled down, when needed, so that no node moves by more than
 // `max_displacement_m` (m). Returns the largest node displacement applied (m).
 // Where contacts press a segment from opposite sides (a coil squeezed between
