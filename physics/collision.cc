@@ -135,9 +135,12 @@ double SignedWallDistance(const WallModel& wall, const std::vector<int>& candida
 constexpr double kParallelCosine = 0.966;
 constexpr double kLineContactOverlap = 0.6;
 constexpr double kLineContactTieM = 1e-9;  // m: a closest point this much nearer than both ends is kept as well
-// Two coil-coil contacts of neighbouring segment pairs at one spot are merged
-// only when their normals are within about 25 degrees.
-constexpr double kMergeNormalCosine = 0.906;
+// Two contacts of neighbouring segment pairs at one spot are merged; against
+// a detached coil only when their normals are within about 25 degrees (a
+// knee of the fixed coil keeps both arms). Within the active coil they are
+// always merged: both sides move, and keeping both arms made the sidewall
+// deployments jam near their end (measured), where merged they do not.
+constexpr double kObstacleMergeNormalCosine = 0.906;
 // A contact whose point's weight on the free nodes (linear shape functions,
 // both segments of a self-contact) is below this is left out (held_point).
 constexpr double kMinFreeWeight = 0.05;
@@ -427,10 +430,10 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       CompleteFrame(&c_spot);
       if (held_point(c_spot)) continue;
       // Neighbouring segment pairs touching at one spot (near shared nodes)
-      // with the same normal are one contact: keep the deeper (the two spots
-      // of this pair stay). Where the other coil bends at that node (a knee),
-      // the two normals differ and both constraints stay: one alone lets a
-      // correction push the segment into the other.
+      // are one contact: keep the deeper (the two spots of this pair stay).
+      // Where a detached coil bends at that node (a knee), the two normals
+      // differ and both constraints stay: one alone let every correction
+      // push the segment into the other arm.
       bool merged = false;
       const double near = 0.5 * cm.rest_length_m[k];
       for (size_t e_index = 0; e_index < pair_first && e_index < d.contacts.size(); ++e_index) {
@@ -439,7 +442,9 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
             std::abs(e.other_element - c_spot.other_element) > 1) {
           continue;
         }
-        if ((PointOn(start, e.element, e.xi) - here).norm() < near && e.normal.dot(c_spot.normal) > kMergeNormalCosine) {
+        const bool same_normal =
+            c_spot.kind != ContactKind::kObstacle || e.normal.dot(c_spot.normal) > kObstacleMergeNormalCosine;
+        if ((PointOn(start, e.element, e.xi) - here).norm() < near && same_normal) {
           if (c_spot.gap_m < e.gap_m) e = c_spot;
           merged = true;
           break;

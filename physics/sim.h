@@ -123,7 +123,7 @@ struct SimData {
   Eigen::VectorXd force;    // generalised internal force (6 (N + 1))
   Eigen::VectorXd rhs;      // right-hand side, then the solution dq
   CoilData last_good;       // the active coil before the step (for recovery)
-  CoilData pass_start;      // the active coil before the current projection pass (step.cc)
+  CoilData pass_best;       // the active coil at the best state the projection passes reached (step.cc)
   CatheterState last_good_catheter;
   std::vector<Vec3> target_x_m;  // m, held node targets at the end of the step
   std::vector<Quat> target_q;

@@ -3,8 +3,9 @@
 // contact at each end of the overlap (and at the closest point when the axes
 // are skew and come nearest between the ends), with the closed-form gaps;
 // crossing segments keep one contact at their closest point. A segment
-// pressed into the knee of two neighbouring segments keeps a contact with
-// each arm (their normals differ); a bounded projection pass moves no node
+// pressed into the knee of a detached coil keeps a contact with each arm
+// (their normals differ; in the active coil itself they are one); a bounded
+// projection pass moves no node
 // further than its bound; a contact at nodes the catheter holds is left out.
 #include <algorithm>
 #include <cmath>
@@ -139,34 +140,54 @@ TEST(LineContact, CrossingSegmentsKeepOneContact) {
   EXPECT_NEAR(std::abs(points[0].normal.z()), 1.0, 1e-12);
 }
 
-// Segments 8 and 9 form a knee at node 9 (the origin) in the plane z = 0,
-// their arms at +-phi from the +y axis; segment 0 runs along z through
-// (0, y0, 0), inside the knee. Its axis is y0 sin(phi) from each arm's axis,
-// the closest points y0 cos(phi) along each arm from the knee, the normals
-// (+-cos(phi), sin(phi), 0).
+// Segments 8 and 9 of `pose` form a knee at node 9 (the origin) in the
+// plane z = 0, their arms at +-phi from the +y axis. Segment 0 of the active
+// coil runs along z through (0, y0, 0), inside the knee: its axis is
+// y0 sin(phi) from each arm's axis, the closest points y0 cos(phi) along each
+// arm from the knee, the normals (+-cos(phi), sin(phi), 0).
+void PlaceKneeArms(CoilPose* pose, double phi) {
+  for (int i = 0; i <= 10; ++i) pose->x_m[i] = Vec3(0.0, -2e-3, -1e-2 * (i + 1));  // the rest far away
+  pose->x_m[9] = Vec3::Zero();
+  pose->x_m[8] = kSeg * Vec3(-std::sin(phi), std::cos(phi), 0.0);
+  pose->x_m[10] = kSeg * Vec3(std::sin(phi), std::cos(phi), 0.0);
+  pose->x_m[7] = pose->x_m[8] + Vec3(-3e-3, 0.0, 0.0);
+}
+void PlaceThroughKnee(CoilPose* pose, double y0) {
+  pose->x_m[0] = Vec3(0.0, y0, -0.25e-3);
+  pose->x_m[1] = Vec3(0.0, y0, 0.25e-3);
+  for (int i = 2; i <= 6; ++i) pose->x_m[i] = Vec3(0.0, y0 + 3e-3 * (i - 1), 0.25e-3);
+}
+// The knee in the active coil itself (segments 8 and 9 against segment 0).
 void PlaceKnee(Scene* s, double phi, double y0) {
   CoilPose& pose = s->data.coils[0].pose;
-  for (int i = 0; i <= 10; ++i) pose.x_m[i] = Vec3(0.0, 0.0, 1e-2 * (i + 1));  // the middle far away
-  pose.x_m[0] = Vec3(0.0, y0, -0.25e-3);
-  pose.x_m[1] = Vec3(0.0, y0, 0.25e-3);
-  pose.x_m[2] = Vec3(0.0, y0 + 3e-3, 0.25e-3);
-  pose.x_m[9] = Vec3::Zero();
-  pose.x_m[8] = kSeg * Vec3(-std::sin(phi), std::cos(phi), 0.0);
-  pose.x_m[10] = kSeg * Vec3(std::sin(phi), std::cos(phi), 0.0);
-  pose.x_m[7] = pose.x_m[8] + Vec3(-3e-3, 0.0, 0.0);
+  PlaceKneeArms(&pose, phi);
+  PlaceThroughKnee(&pose, y0);
+}
+// The knee in a detached coil (coil 1), the active coil 0 through it.
+void PlaceObstacleKnee(Scene* s, double phi, double y0) {
+  s->model.coils.push_back(s->model.coils[0]);
+  std::string error;
+  ASSERT_TRUE(MakeSimData(s->model, CatheterPose{}, &s->data, &error)) << error;
+  s->data.coils[1].detached = true;
+  PlaceKneeArms(&s->data.coils[1].pose, phi);
+  LoadCoil(s->model, 0, &s->data);
+  CoilPose& pose = s->data.coils[0].pose;
+  for (int i = 0; i <= 10; ++i) pose.x_m[i] = Vec3(0.0, y0 + 3e-3 * i, 0.25e-3);
+  PlaceThroughKnee(&pose, y0);
+  for (auto& h : s->data.coils[0].held) h = 0;
 }
 
-TEST(KneeContact, ASegmentInAKneeTouchesBothArms) {
+TEST(KneeContact, ASegmentInTheKneeOfADetachedCoilTouchesBothArms) {
   Scene s;
   Make(&s);
   const double phi = 60.0 * M_PI / 180.0;
   const double overlap = 10e-6;
-  PlaceKnee(&s, phi, (kD - overlap) / std::sin(phi));
+  PlaceObstacleKnee(&s, phi, (kD - overlap) / std::sin(phi));
   DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
   ASSERT_EQ(s.data.contacts.size(), 2u);
   bool arm8 = false, arm9 = false;
   for (const Contact& c : s.data.contacts) {
-    EXPECT_EQ(c.kind, ContactKind::kSelf);
+    EXPECT_EQ(c.kind, ContactKind::kObstacle);
     EXPECT_EQ(c.element, 0);
     EXPECT_NEAR(c.gap_m, -overlap, 1e-9);
     EXPECT_NEAR(c.normal.y(), std::sin(phi), 1e-9);
@@ -182,26 +203,39 @@ TEST(KneeContact, ASegmentInAKneeTouchesBothArms) {
   EXPECT_TRUE(arm8 && arm9);
 }
 
-TEST(KneeContact, ANearlyStraightJointGivesOneContact) {
+TEST(KneeContact, ANearlyStraightJointOfADetachedCoilGivesOneContact) {
   Scene s;
   Make(&s);
   // A 2 degree bend: both arms' contacts are the same constraint (normals
   // 2 degrees apart), kept once, the deeper.
   const double phi = 89.0 * M_PI / 180.0;
+  PlaceObstacleKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
+  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
+  ASSERT_EQ(s.data.contacts.size(), 1u);
+  EXPECT_NEAR(s.data.contacts[0].gap_m, -10e-6, 1e-9);
+}
+
+TEST(KneeContact, AKneeOfTheActiveCoilItselfIsOneContact) {
+  Scene s;
+  Make(&s);
+  const double phi = 60.0 * M_PI / 180.0;
   PlaceKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
   DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
   ASSERT_EQ(s.data.contacts.size(), 1u);
+  EXPECT_EQ(s.data.contacts[0].kind, ContactKind::kSelf);
   EXPECT_NEAR(s.data.contacts[0].gap_m, -10e-6, 1e-9);
 }
 
 TEST(ProjectionPass, NoNodeMovesFurtherThanTheBound) {
   Scene s;
   Make(&s);
-  // The step's compliance: the matrix the free motion factorises.
-  ASSERT_EQ(FreeMotion(s.model, &s.data), StepStatus::kOk);
   const double phi = 60.0 * M_PI / 180.0;
-  PlaceKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
+  PlaceObstacleKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
   const std::vector<Vec3> before = s.data.coils[0].pose.x_m;
+  // The step's compliance: the matrix the free motion factorises (then the
+  // pose is put back where it was placed).
+  ASSERT_EQ(FreeMotion(s.model, &s.data), StepStatus::kOk);
+  s.data.coils[0].pose.x_m = before;
   DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
   ASSERT_EQ(s.data.contacts.size(), 2u);
   const double bound = 2e-6;
