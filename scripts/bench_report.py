@@ -134,10 +134,11 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   every step left an overlap above 5 um after 60 passes and was undone, up to 1.6 s a step. Traced
   pass by pass: (1) a segment pressed into a knee of the detached coil had one contact (neighbouring
   pairs at one spot were merged whatever their normals), so every pass pushed it into the other arm;
-  they are now merged only within 25 degrees (`tests/physics/line_contact_test.cc`, KneeContact);
-  (2) where contacts press a segment from opposite sides a pass's forces are huge and it threw the
-  rest of the coil up to 1 mm into the wall: a pass that leaves the overlap worse is undone and tried
-  again with half its largest node displacement (ProjectionPass); (3) a detached coil across the
+  against a detached coil they are now merged only within 25 degrees (`tests/physics/line_contact_test.cc`,
+  KneeContact); (2) where contacts press a segment from opposite sides a pass's forces are huge and
+  it threw the rest of the coil up to 1 mm into the wall: the passes keep their best state, and a
+  pass worse than it by more than the best and the alarm distance is undone and the next bounded to
+  half its largest node displacement (ProjectionPass); (3) a detached coil across the
   catheter's mouth gave a contact at held nodes, with zero compliance: non-finite, every step of the
   fourth coil undone; such contacts are left out (HeldContact).
 
