@@ -35,8 +35,9 @@ void ContactResponse(const SimModel& model, SimData* data);
 // `max_displacement_m` (m). Returns the largest node displacement applied (m).
 // Where contacts press a segment from opposite sides (a coil squeezed between
 // a detached coil and the wall), the normal problem is nearly singular and its
-// forces large; the bound keeps such a pass from throwing the rest of the coil
-// deep into the wall (step.cc undoes a pass that made the overlap worse).
+// forces large; a bound keeps such a pass from throwing the rest of the coil
+// deep into the wall. step.cc passes no bound (bounding made deployments jam)
+// and keeps the passes' best state instead.
 double ProjectionPass(const SimModel& model, SimData* data, double max_displacement_m);
 
 // The wall's displacement (m, >= 0, away from the lumen) at `point`, whose

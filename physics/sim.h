@@ -94,7 +94,7 @@ struct SimCounters {
   int64_t non_finite_states = 0;       // steps that produced NaN or infinity
   int64_t recoveries = 0;              // failed steps undone (last good state restored)
   int64_t jammed_steps = 0;            // steps undone because they left an overlap (StepStatus::kJammed)
-  int64_t rejected_passes = 0;         // projection passes undone because they made the overlap worse
+  int64_t rejected_passes = 0;         // steps whose last projection passes were discarded for an earlier, better state
   int64_t line_searches = 0;           // steps whose increment had to be shortened
   int64_t contact_not_converged = 0;   // steps whose contact solve stopped at max iterations
   int64_t contact_overflows = 0;       // steps with more contacts than storage (deepest kept)

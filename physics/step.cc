@@ -99,54 +99,36 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     // than the tolerance, whatever is within the tolerance of touching takes
     // part in the next frictionless pass (what touches keeps touching: taking
     // only the overlaps would push their neighbours in, pass after pass).
-    // The passes keep the best state they reach (the smallest overlap) and
-    // end there. A pass that leaves the overlap worse than the best by more
-    // than the best itself and the alarm distance is diverging (the normal
-    // problem nearly singular: a segment pressed from opposite sides, forces
-    // huge; unchecked, such passes threw the coil 1 mm into the wall): the
-    // best state is restored and the next pass bounded to half the
-    // displacement of that one (ProjectionPass); the bound relaxes again as
-    // passes improve.
+    // The passes end at the best state they reached (the smallest overlap):
+    // where contacts press a segment from opposite sides the normal problem
+    // is nearly singular, and passes that throw the coil deeper (up to 1 mm
+    // into the wall, seen in the five-coil embolization) are not kept.
     int passes = 0;
     double worst = 0.0;
     double best_worst = std::numeric_limits<double>::infinity();  // m, smallest overlap the passes reached
-    double trust_m = std::numeric_limits<double>::infinity();     // m, bound of a pass's node displacement
-    double last_moved_m = 0.0;                                    // m, what the last pass moved
     size_t best_loads = 0;
     double best_indentation_m = 0.0;
     const double tolerance = model.contact.projection_tolerance_m;
-    auto worst_overlap = [&] {
-      DetectCollisions(model, coil.pose, tolerance, data, CandidateMode::kReuse);
-      double w = 0.0;
-      for (const Contact& c : d.contacts) w = std::max(w, -c.gap_m);
-      return w;
-    };
-    auto restore_best = [&] {
-      coil = d.pass_best;
-      d.wall_load_point_m.resize(best_loads);
-      d.wall_load_force_n.resize(best_loads);
-      d.wall_indentation_max_m = best_indentation_m;
-    };
     for (;;) {
-      worst = worst_overlap();
+      DetectCollisions(model, coil.pose, tolerance, data, CandidateMode::kReuse);
+      worst = 0.0;
+      for (const Contact& c : d.contacts) worst = std::max(worst, -c.gap_m);
       if (worst < best_worst) {
         best_worst = worst;
         d.pass_best = coil;  // same sizes: no allocation after the first pass
         best_loads = d.wall_load_point_m.size();
         best_indentation_m = d.wall_indentation_max_m;
-        if (passes > 0) trust_m *= 2.0;
-      } else if (worst > best_worst + std::max(best_worst, model.contact.alarm_distance_m)) {
-        restore_best();
-        trust_m = 0.5 * last_moved_m;
-        ++d.counters.rejected_passes;
-        worst = worst_overlap();
       }
       if (worst <= tolerance || passes >= model.contact.projection_passes) break;
-      last_moved_m = ProjectionPass(model, data, trust_m);
+      ProjectionPass(model, data, std::numeric_limits<double>::infinity());
       ++passes;
     }
     if (worst > best_worst) {  // the last passes did not improve on the best state
-      restore_best();
+      coil = d.pass_best;
+      d.wall_load_point_m.resize(best_loads);
+      d.wall_load_force_n.resize(best_loads);
+      d.wall_indentation_max_m = best_indentation_m;
+      ++d.counters.rejected_passes;
       worst = best_worst;
     }
     d.timings.passes_s = clock.Lap();

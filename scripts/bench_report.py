@@ -136,9 +136,9 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   pairs at one spot were merged whatever their normals), so every pass pushed it into the other arm;
   against a detached coil they are now merged only within 25 degrees (`tests/physics/line_contact_test.cc`,
   KneeContact); (2) where contacts press a segment from opposite sides a pass's forces are huge and
-  it threw the rest of the coil up to 1 mm into the wall: the passes keep their best state, and a
-  pass worse than it by more than the best and the alarm distance is undone and the next bounded to
-  half its largest node displacement (ProjectionPass); (3) a detached coil across the
+  it threw the rest of the coil up to 1 mm into the wall: the passes now end at the best state they
+  reached (undoing a worsening pass at once and bounding the next made the sidewall deployments jam,
+  so it is not used); (3) a detached coil across the
   catheter's mouth gave a contact at held nodes, with zero compliance: non-finite, every step of the
   fourth coil undone; such contacts are left out (HeldContact).
 
