@@ -246,9 +246,7 @@ def main():
                 + f"; gesture commands rejected: {len(rejected)}"
                 + (" (" + "; ".join(rejected) + ")" if rejected else "") + ".")
             add("")
-        else:
-            add("No result file: the run was stopped before its end.")
-            add("")
+
     h1 = summaries.get("sphere-3d-h1ms")
     if h1:
         s_ = h1[1]
