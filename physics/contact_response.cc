@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "physics/collision.h"
 #include "physics/geometry.h"
@@ -46,28 +47,39 @@ double WallKernel(const WallCompliance& wall, const Vec3& a, const Vec3& b) {
 }
 
 // Applies the correction dq = X r to the active coil's pose and velocities,
-// then records the wall contacts' forces (`force_of(a)`, N in W) as loads on
-// the wall and the wall's indentation where they act.
+// scaled down, when needed, so that no node moves by more than
+// `max_displacement_m`; then records the wall contacts' forces (`force_of(a)`,
+// N in W, times the same scale) as loads on the wall and the wall's
+// indentation where they act. Returns the largest node displacement applied (m).
 template <typename ForceOf>
-void ApplyCorrection(const SimModel& model, SimData* data, const Eigen::Ref<const Eigen::MatrixXd>& x,
-                     const Eigen::Ref<const Eigen::VectorXd>& r, ForceOf force_of) {
+double ApplyCorrection(const SimModel& model, SimData* data, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                       const Eigen::Ref<const Eigen::VectorXd>& r, ForceOf force_of,
+                       double max_displacement_m = std::numeric_limits<double>::infinity()) {
   SimData& d = *data;
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
   const double h = model.time_step_s;
   auto correction = d.correction.head(6 * cm.node_count);
   correction.noalias() = x * r;
+  double moved = 0.0;
+  for (int i = 0; i < cm.node_count; ++i) moved = std::max(moved, correction.segment<3>(6 * i).norm());
+  double scale = 1.0;
+  if (moved > max_displacement_m) {
+    scale = max_displacement_m / moved;
+    correction *= scale;
+    moved = max_displacement_m;
+  }
   ApplyIncrement(d.correction, 1.0, &coil.pose);
   for (int i = 0; i < cm.node_count; ++i) {
     coil.v_m_per_s[i] += correction.segment<3>(6 * i) / h;
     coil.w_rad_per_s[i] += correction.segment<3>(6 * i + 3) / h;
   }
-  if (!model.wall) return;
+  if (!model.wall) return moved;
   const size_t first = d.wall_load_point_m.size();
   for (size_t a = 0; a < d.contacts.size(); ++a) {
     const Contact& ca = d.contacts[a];
     if (ca.kind != ContactKind::kWall) continue;
-    const Vec3 force = force_of(static_cast<int>(a));
+    const Vec3 force = scale * force_of(static_cast<int>(a));
     if (force.squaredNorm() == 0.0) continue;
     d.wall_load_point_m.push_back(ContactPoint(coil.pose, ca));
     d.wall_load_force_n.push_back(force);
@@ -81,6 +93,7 @@ void ApplyCorrection(const SimModel& model, SimData* data, const Eigen::Ref<cons
         std::max(d.wall_indentation_max_m, WallIndentation(model, d, d.wall_load_point_m[b++], ca.normal));
   }
   d.contact_stats.max_wall_indentation_m = d.wall_indentation_max_m;
+  return moved;
 }
 
 // The frictionless problem of a projection pass: only the normal direction
@@ -164,17 +177,8 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
   stats.residual = res;
   stats.solver_status = res <= params.tolerance ? ContactSolverStatus::kConverged : ContactSolverStatus::kMaxIterations;
   r *= force_scale;
-  // The largest node displacement of the correction X r, scaled to the bound.
-  auto correction = d.correction.head(dofs);
-  correction.noalias() = x * r;
-  double moved = 0.0;
-  for (int i = 0; i < cm.node_count; ++i) moved = std::max(moved, correction.segment<3>(6 * i).norm());
-  if (moved > max_displacement_m) {
-    r *= max_displacement_m / moved;
-    moved = max_displacement_m;
-  }
-  ApplyCorrection(model, data, x, r, [&](int a) -> Vec3 { return r[a] * d.contacts[a].normal; });
-  return moved;
+  return ApplyCorrection(model, data, x, r, [&](int a) -> Vec3 { return r[a] * d.contacts[a].normal; },
+                         max_displacement_m);
 }
 
 }  // namespace

@@ -113,13 +113,15 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
       DetectCollisions(model, coil.pose, tolerance, data, CandidateMode::kReuse);
       worst = 0.0;
       for (const Contact& c : d.contacts) worst = std::max(worst, -c.gap_m);
+      const bool last = worst <= tolerance || passes >= model.contact.projection_passes;
       if (worst < best_worst) {
         best_worst = worst;
+        if (last) break;  // the state is the best: nothing to keep aside
         d.pass_best = coil;  // same sizes: no allocation after the first pass
         best_loads = d.wall_load_point_m.size();
         best_indentation_m = d.wall_indentation_max_m;
       }
-      if (worst <= tolerance || passes >= model.contact.projection_passes) break;
+      if (last) break;
       ProjectionPass(model, data, std::numeric_limits<double>::infinity());
       ++passes;
     }

@@ -177,6 +177,14 @@ void PlaceObstacleKnee(Scene* s, double phi, double y0) {
   for (auto& h : s->data.coils[0].held) h = 0;
 }
 
+// Detection on the placed pose finds exactly one contact, of `kind`, with gap `gap_m`.
+void ExpectOneContact(Scene* s, ContactKind kind, double gap_m) {
+  DetectCollisions(s->model, s->data.coils[0].pose, s->model.contact.alarm_distance_m, &s->data);
+  ASSERT_EQ(s->data.contacts.size(), 1u);
+  EXPECT_EQ(s->data.contacts[0].kind, kind);
+  EXPECT_NEAR(s->data.contacts[0].gap_m, gap_m, 1e-9);
+}
+
 TEST(KneeContact, ASegmentInTheKneeOfADetachedCoilTouchesBothArms) {
   Scene s;
   Make(&s);
@@ -210,9 +218,7 @@ TEST(KneeContact, ANearlyStraightJointOfADetachedCoilGivesOneContact) {
   // 2 degrees apart), kept once, the deeper.
   const double phi = 89.0 * M_PI / 180.0;
   PlaceObstacleKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
-  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
-  ASSERT_EQ(s.data.contacts.size(), 1u);
-  EXPECT_NEAR(s.data.contacts[0].gap_m, -10e-6, 1e-9);
+  ExpectOneContact(&s, ContactKind::kObstacle, -10e-6);
 }
 
 TEST(KneeContact, AKneeOfTheActiveCoilItselfIsOneContact) {
@@ -220,10 +226,7 @@ TEST(KneeContact, AKneeOfTheActiveCoilItselfIsOneContact) {
   Make(&s);
   const double phi = 60.0 * M_PI / 180.0;
   PlaceKnee(&s, phi, (kD - 10e-6) / std::sin(phi));
-  DetectCollisions(s.model, s.data.coils[0].pose, s.model.contact.alarm_distance_m, &s.data);
-  ASSERT_EQ(s.data.contacts.size(), 1u);
-  EXPECT_EQ(s.data.contacts[0].kind, ContactKind::kSelf);
-  EXPECT_NEAR(s.data.contacts[0].gap_m, -10e-6, 1e-9);
+  ExpectOneContact(&s, ContactKind::kSelf, -10e-6);
 }
 
 TEST(ProjectionPass, NoNodeMovesFurtherThanTheBound) {
