@@ -65,4 +65,18 @@ void BlockTridiagonal::SolveColumns(Eigen::Ref<Eigen::MatrixXd> x) const {
   }
 }
 
+void BlockTridiagonal::InverseDiagonal(std::vector<Mat6>* c) const {
+  const int n = block_count();
+  c->resize(n);
+  std::vector<Mat6>& inv = *c;
+  Mat6 gc;
+  for (int i = n - 1; i >= 0; --i) {
+    inv[i] = pivot_[i].solve(Mat6::Identity());
+    if (i + 1 < n) {
+      gc.noalias() = gain_[i] * inv[i + 1];
+      inv[i].noalias() += gc * gain_[i].transpose();
+    }
+  }
+}
+
 }  // namespace coilsim::physics

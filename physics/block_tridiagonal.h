@@ -37,6 +37,13 @@ class BlockTridiagonal {
   // The same for several right-hand sides at once (6 * block_count rows).
   void SolveColumns(Eigen::Ref<Eigen::MatrixXd> b) const;
 
+  // After Factorize(): the diagonal blocks of A^-1 (`c` resized to
+  // block_count), O(n): C_{n-1} = S_{n-1}^-1, C_i = S_i^-1 + G_i C_{i+1} G_i^T.
+  void InverseDiagonal(std::vector<Mat6>* c) const;
+  // After Factorize(): G_i = S_i^-1 U_i (i < block_count - 1); the blocks of
+  // A^-1 above the diagonal are C_ij = (-G_i) ... (-G_{j-1}) C_jj.
+  const Mat6& gain(int i) const { return gain_[i]; }
+
  private:
   std::vector<Mat6> diag_;
   std::vector<Mat6> upper_;

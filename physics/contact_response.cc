@@ -46,21 +46,54 @@ double WallKernel(const WallCompliance& wall, const Vec3& a, const Vec3& b) {
   return std::exp(-0.5 * (a - b).squaredNorm() / (s * s)) / (M_PI * s * wall.elasticity_pa);
 }
 
-// Applies the correction dq = X r to the active coil's pose and velocities,
-// scaled down, when needed, so that no node moves by more than
-// `max_displacement_m`; then records the wall contacts' forces (`force_of(a)`,
-// N in W, times the same scale) as loads on the wall and the wall's
-// indentation where they act. Returns the largest node displacement applied (m).
+// The step's compliance in contact space, W_coil = H C H^T (k = 3: frame
+// rows [n t s]; k = 1: normals), for d.contacts; held nodes have none.
+void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
+  SimData& d = *data;
+  const CoilData& coil = d.coils[d.active_coil];
+  if (!d.compliance_current) {
+    d.compliance.Update(d.system);
+    d.compliance_current = true;
+  }
+  d.compliance.ClearEntries();
+  NodeWeight nodes[4];
+  const int m = static_cast<int>(d.contacts.size());
+  for (int a = 0; a < m; ++a) {
+    const Contact& c = d.contacts[a];
+    d.contact_frames[a] = FrameRows(c);
+    const int count = NodesOf(c, nodes);
+    for (int i = 0; i < count; ++i) {
+      if (!coil.held[nodes[i].node]) d.compliance.AddEntry(a, nodes[i].node, nodes[i].weight);
+    }
+  }
+  d.compliance.Compute(k, d.contact_frames, m, w);
+}
+
+// Applies the correction dq = C H^T f (one solve with the step's factorised
+// matrix; f(a) = `force_of(a)`, N, the force contact a's element receives, in
+// world axes) to the active coil's pose and velocities, scaled down, when
+// needed, so that no node moves by more than `max_displacement_m`; then
+// records the wall contacts' forces (times the same scale) as loads on the
+// wall and the wall's indentation where they act. Returns the largest node
+// displacement applied (m).
 template <typename ForceOf>
-double ApplyCorrection(const SimModel& model, SimData* data, const Eigen::Ref<const Eigen::MatrixXd>& x,
-                       const Eigen::Ref<const Eigen::VectorXd>& r, ForceOf force_of,
+double ApplyCorrection(const SimModel& model, SimData* data, ForceOf force_of,
                        double max_displacement_m = std::numeric_limits<double>::infinity()) {
   SimData& d = *data;
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
   const double h = model.time_step_s;
+  d.correction.setZero();
+  NodeWeight nodes[4];
+  for (size_t a = 0; a < d.contacts.size(); ++a) {
+    const Vec3 force = force_of(static_cast<int>(a));
+    const int count = NodesOf(d.contacts[a], nodes);
+    for (int i = 0; i < count; ++i) {
+      if (!coil.held[nodes[i].node]) d.correction.segment<3>(6 * nodes[i].node) += nodes[i].weight * force;
+    }
+  }
+  d.system.Solve(&d.correction);
   auto correction = d.correction.head(6 * cm.node_count);
-  correction.noalias() = x * r;
   double moved = 0.0;
   for (int i = 0; i < cm.node_count; ++i) moved = std::max(moved, correction.segment<3>(6 * i).norm());
   double scale = 1.0;
@@ -97,8 +130,7 @@ double ApplyCorrection(const SimModel& model, SimData* data, const Eigen::Ref<co
 }
 
 // The frictionless problem of a projection pass: only the normal direction
-// of each contact takes part, so X has one column per contact (not three) and
-// W is m x m; projected Gauss-Seidel on it (0 <= u _|_ r >= 0), from r = 0 (a
+// of each contact takes part, so W is m x m; projected Gauss-Seidel on it (0 <= u _|_ r >= 0), from r = 0 (a
 // pass adds to what the main solve applied), in the scaled units of the main
 // solve, to the same natural-map tolerance.
 double NormalResponse(const SimModel& model, SimData* data, double max_displacement_m) {
@@ -107,29 +139,12 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
   const int m = static_cast<int>(d.contacts.size());
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
-  const int dofs = 6 * cm.node_count;
-  auto x = d.compliance_columns.topLeftCorner(dofs, m);
-  x.setZero();
-  NodeWeight nodes[4];
-  for (int a = 0; a < m; ++a) {
-    const Contact& c = d.contacts[a];
-    const int count = NodesOf(c, nodes);
-    for (int k = 0; k < count; ++k) {
-      if (!coil.held[nodes[k].node]) x.block<3, 1>(6 * nodes[k].node, a) += nodes[k].weight * c.normal;
-    }
-  }
-  d.system.SolveColumns(x);
   auto w = d.contact_w.topLeftCorner(m, m);
   auto q = d.contact_q.head(m);
+  CoilCompliance(data, 1, w);
   const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
   for (int a = 0; a < m; ++a) {
     const Contact& ca = d.contacts[a];
-    const int count = NodesOf(ca, nodes);
-    for (int b = 0; b < m; ++b) {
-      double value = 0.0;
-      for (int k = 0; k < count; ++k) value += nodes[k].weight * ca.normal.dot(x.block<3, 1>(6 * nodes[k].node, b));
-      w(a, b) = value;
-    }
     if (wall != nullptr && ca.kind == ContactKind::kWall) {
       const Vec3 pa = ContactPoint(coil.pose, ca);
       for (int b = 0; b < m; ++b) {
@@ -177,7 +192,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
   stats.residual = res;
   stats.solver_status = res <= params.tolerance ? ContactSolverStatus::kConverged : ContactSolverStatus::kMaxIterations;
   r *= force_scale;
-  return ApplyCorrection(model, data, x, r, [&](int a) -> Vec3 { return r[a] * d.contacts[a].normal; },
+  return ApplyCorrection(model, data, [&](int a) -> Vec3 { return r[a] * d.contacts[a].normal; },
                          max_displacement_m);
 }
 
@@ -196,43 +211,22 @@ void ContactResponse(const SimModel& model, SimData* data) {
   }
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
-  const int dofs = 6 * cm.node_count;
   Stopwatch clock;
-
-  // X_beta = C H_beta^T, three columns per contact.
-  auto x = d.compliance_columns.topLeftCorner(dofs, 3 * m);
-  x.setZero();
-  NodeWeight nodes[4];
-  for (int a = 0; a < m; ++a) {
-    const Contact& c = d.contacts[a];
+  for (const Contact& c : d.contacts) {
     if (c.kind == ContactKind::kWall) ++stats.wall;
     if (c.kind == ContactKind::kSelf) ++stats.self;
     if (c.kind == ContactKind::kObstacle) ++stats.obstacle;
-    const Mat3 frame_t = FrameRows(c).transpose();  // columns n, t, s
-    const int count = NodesOf(c, nodes);
-    for (int k = 0; k < count; ++k) {
-      if (coil.held[nodes[k].node]) continue;
-      x.block<3, 3>(6 * nodes[k].node, 3 * a) += nodes[k].weight * frame_t;
-    }
   }
-  d.system.SolveColumns(x);
 
-  // W = H X (+ wall), q, mu.
+  // W = H C H^T (+ wall), q, mu.
   auto w = d.contact_w.topLeftCorner(3 * m, 3 * m);
   auto q = d.contact_q.head(3 * m);
   auto mu = d.contact_mu.head(m);
+  CoilCompliance(data, 3, w);
   const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
   for (int a = 0; a < m; ++a) {
     const Contact& ca = d.contacts[a];
-    const Mat3 fa = FrameRows(ca);
-    const int count = NodesOf(ca, nodes);
-    for (int b = 0; b < m; ++b) {
-      Mat3 block = Mat3::Zero();
-      for (int k = 0; k < count; ++k) {
-        block += nodes[k].weight * fa * x.block<3, 3>(6 * nodes[k].node, 3 * b);
-      }
-      w.block<3, 3>(3 * a, 3 * b) = block;
-    }
+    const Mat3& fa = d.contact_frames[a];
     if (wall != nullptr && ca.kind == ContactKind::kWall) {
       const Vec3 pa = ContactPoint(coil.pose, ca);
       for (int b = 0; b < m; ++b) {
@@ -293,8 +287,8 @@ void ContactResponse(const SimModel& model, SimData* data) {
     for (int a = 0; a < m; ++a) d.previous_forces_n[a] = FrameRows(d.contacts[a]).transpose() * r.segment<3>(3 * a);
   }
 
-  // Correction dq_c = X f, and the loads on the wall.
-  ApplyCorrection(model, data, x, r,
+  // Correction dq_c = C H^T f, and the loads on the wall.
+  ApplyCorrection(model, data,
                   [&](int a) -> Vec3 { return FrameRows(d.contacts[a]).transpose() * r.segment<3>(3 * a); });
   {
     d.timings.compliance_s = compliance_s;

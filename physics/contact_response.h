@@ -8,14 +8,14 @@
 // self-contact). The coil's compliance in contact space (eq. 4) is
 //   W_coil(alpha, beta) = H_alpha C H_beta^T,  C = (M/h^2 + D/h + K)^-1,
 // the inverse of the very matrix the free motion factorised (held nodes have
-// zero compliance); X_beta = C H_beta^T is one block-tridiagonal solve per
-// contact, O(N), and W follows in O(1) per block. The wall adds (eq. 5)
+// zero compliance), computed from its factors without forming C H^T
+// (physics/contact_compliance.h). The wall adds (eq. 5)
 //   W_wall(alpha, beta) = g(d_alpha_beta) / e  F_alpha F_beta^T
 // between wall contacts (physics/wall.h). The free displacement is q_alpha =
 // (gap, slip_t, slip_s) from the free motion. The Signorini-Coulomb problem is
 // solved by block Gauss-Seidel (physics/contact_solver.h) in scaled units
 // (lengths by d, forces by d / mean diag W, so its residual is meaningful),
-// and the correction dq_c = sum_beta X_beta f_beta is applied to positions
+// and the correction dq_c = C H^T f (one solve) is applied to positions
 // and velocities.
 //
 // Departures: the contact normal and points are frozen at the free-motion
@@ -28,8 +28,8 @@ namespace coilsim::physics {
 // The step's Signorini-Coulomb response on d.contacts (the main solve).
 void ContactResponse(const SimModel& model, SimData* data);
 
-// One projection pass: the normal problem only (one column of X per
-// contact, scalar projected Gauss-Seidel from zero force), which removes
+// One projection pass: the normal problem only (W is m x m, scalar
+// projected Gauss-Seidel from zero force), which removes
 // what the single linearisation left of a penetration; its correction is
 // scaled down, when needed, so that no node moves by more than
 // `max_displacement_m` (m). Returns the largest node displacement applied (m).

@@ -55,6 +55,7 @@ StepStatus FreeMotion(const SimModel& model, SimData* data) {
   }
   d.stats.free_nodes = free_nodes;
 
+  d.compliance_current = false;
   if (!a.Factorize()) return StepStatus::kFactorizationFailed;
   a.Solve(&b);
   if (!b.allFinite()) return StepStatus::kNonFinite;

@@ -101,7 +101,8 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
     d.broadphase.Set(segments + static_cast<int>(s), d.coils[c].pose.x_m[k], d.coils[c].pose.x_m[k + 1], radius,
                      true);
   }
-  d.compliance_columns.setZero(6 * n, 3 * cap);
+  d.compliance.Resize(n, cap);
+  d.contact_frames.assign(cap, Mat3::Identity());
   d.contact_w.setZero(3 * cap, 3 * cap);
   d.contact_q.setZero(3 * cap);
   d.contact_r.setZero(3 * cap);

@@ -18,6 +18,7 @@
 #include "physics/coil_model.h"
 #include "physics/collision.h"
 #include "physics/contact.h"
+#include "physics/contact_compliance.h"
 #include "physics/wall.h"
 
 namespace coilsim::physics {
@@ -136,7 +137,9 @@ struct SimData {
   std::vector<std::pair<int, int>> obstacle_segments;  // (coil, element) of detached coils
   WallQuery wall_query;
   SegmentBroadphase broadphase;
-  Eigen::MatrixXd compliance_columns;  // 6(N+1) x 3 max_contacts: X = C H^T
+  ContactSpaceCompliance compliance;   // W = H C H^T from the factorised system (physics/contact_compliance.h)
+  bool compliance_current = false;     // compliance updated for the last factorisation (FreeMotion clears it)
+  std::vector<Mat3> contact_frames;    // rows n, t, s of each contact's frame
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   // The loads the coil put on the wall this step (main solve and passes):

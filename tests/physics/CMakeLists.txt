@@ -6,6 +6,7 @@ endfunction()
 
 coilsim_physics_test(rotation_test)
 coilsim_physics_test(block_tridiagonal_test)
+coilsim_physics_test(contact_compliance_test)
 coilsim_physics_test(beam_element_test)
 coilsim_physics_test(cantilever_test)
 coilsim_physics_test(coil_model_test)

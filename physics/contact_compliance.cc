@@ -1,0 +1,94 @@
+#include "physics/contact_compliance.h"
+
+#include <algorithm>
+
+namespace coilsim::physics {
+
+void ContactSpaceCompliance::Resize(int node_count, int max_contacts) {
+  inverse_diagonal_.assign(node_count, Mat6::Zero());
+  entries_.clear();
+  entries_.reserve(4 * static_cast<size_t>(max_contacts));
+  slot_of_contact_.assign(max_contacts, -1);
+  contact_of_slot_.clear();
+  contact_of_slot_.reserve(max_contacts);
+  carried_.setZero(3 * max_contacts, 6);
+  carried_next_.setZero(3 * max_contacts, 6);
+  pairs_.setZero(3 * max_contacts, 3);
+}
+
+void ContactSpaceCompliance::Update(const BlockTridiagonal& system) {
+  system_ = &system;
+  system.InverseDiagonal(&inverse_diagonal_);
+}
+
+void ContactSpaceCompliance::Compute(int k, const std::vector<Eigen::Matrix3d>& frames, int m,
+                                     Eigen::Ref<Eigen::MatrixXd> w) {
+  if (k == 1) {
+    ComputeK<1>(frames, m, w);
+  } else {
+    ComputeK<3>(frames, m, w);
+  }
+}
+
+template <int K>
+void ContactSpaceCompliance::ComputeK(const std::vector<Eigen::Matrix3d>& frames, int m,
+                                      Eigen::Ref<Eigen::MatrixXd> w) {
+  using Rows = Eigen::Matrix<double, K, 3>;
+  using Loads = Eigen::Matrix<double, 6, K>;
+  w.setZero();
+  if (entries_.empty() || system_ == nullptr) return;
+  std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
+    return a.node != b.node ? a.node < b.node : a.contact < b.contact;
+  });
+  for (int a = 0; a < m; ++a) slot_of_contact_[a] = -1;
+  contact_of_slot_.clear();
+  int active = 0;  // slots in use: contacts with an entry at a node already passed
+  int at = entries_.front().node;
+  size_t e = 0;
+  while (e < entries_.size()) {
+    const int j = entries_[e].node;
+    // Carry Z from node `at` to node j: Z <- Z (-G_at).
+    for (; at < j; ++at) {
+      auto z = carried_.topRows(K * active);
+      auto next = carried_next_.topRows(K * active);
+      next.noalias() = z * system_->gain(at);
+      z = -next;
+    }
+    size_t end = e;
+    while (end < entries_.size() && entries_[end].node == j) ++end;
+    const Mat6& c = inverse_diagonal_[j];
+    for (size_t f = e; f < end; ++f) {
+      const Entry& ef = entries_[f];
+      const Rows rf = ef.weight * frames[ef.contact].template topRows<K>();
+      const Loads y = c.leftCols<3>() * rf.transpose();  // C_jj r_f^T
+      if (active > 0) {  // pairs (n_k < j, n_l = j) and their transposes
+        auto s = pairs_.topLeftCorner(K * active, K);
+        s.noalias() = carried_.topRows(K * active) * y;
+        for (int slot = 0; slot < active; ++slot) {
+          const int a = contact_of_slot_[slot];
+          w.block<K, K>(K * a, K * ef.contact) += s.template middleRows<K>(K * slot);
+          w.block<K, K>(K * ef.contact, K * a) += s.template middleRows<K>(K * slot).transpose();
+        }
+      }
+      for (size_t g = e; g < end; ++g) {  // pairs at node j
+        const Entry& eg = entries_[g];
+        w.block<K, K>(K * eg.contact, K * ef.contact).noalias() +=
+            (eg.weight * frames[eg.contact].template topRows<K>()) * y.template topRows<3>();
+      }
+    }
+    for (size_t g = e; g < end; ++g) {  // the entries at j join the carried rows
+      const Entry& eg = entries_[g];
+      int slot = slot_of_contact_[eg.contact];
+      if (slot < 0) {
+        slot = active++;
+        slot_of_contact_[eg.contact] = slot;
+        contact_of_slot_.push_back(eg.contact);
+        carried_.middleRows<K>(K * slot).setZero();
+      }
+      carried_.block<K, 3>(K * slot, 0) += eg.weight * frames[eg.contact].template topRows<K>();
+    }
+    e = end;
+  }
+}
+
+}  // namespace coilsim::physics

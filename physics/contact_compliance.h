@@ -1,0 +1,75 @@
+#pragma once
+// The coil's compliance in contact space, W = H C H^T (paper eq. 4), from
+// the factorised chain matrix A = C^-1 without forming X = C H^T.
+//
+// With A = L D L^T factorised as in BlockTridiagonal (Schur complements S_i,
+// gains G_i = S_i^-1 U_i), the blocks of C = A^-1 are (Takahashi, Fagan and
+// Chin 1973; Erisman and Tinney, CACM 1975):
+//   C_{n-1,n-1} = S_{n-1}^-1,   C_jj = S_j^-1 + G_j C_{j+1,j+1} G_j^T,
+//   C_ij = (-G_i)(-G_{i+1}) ... (-G_{j-1}) C_jj   for i < j,
+// which is what back substitution computes for a load at node j. A contact
+// alpha's row of H is a sum over its nodes k of w_k D_alpha E_t^T (D_alpha:
+// its directions, rows of its frame; E_t: the translational block), so
+//   W_ab = sum_{k in a, l in b} w_k w_l D_a (C_{n_k n_l})_tt D_b^T.
+// Sweeping the nodes in order, each contact carries the row
+// Z_a(j) = sum_{k: n_k < j} r_k (-G_{n_k}) ... (-G_{j-1}) (K x 6), and at
+// every node j that a contact touches, Z_a(j) C_jj r_l^T adds the pairs
+// (n_k < j, n_l = j) to W_ab and their transposes to W_ba; pairs at one node
+// use C_jj directly. The cost is O(N K m) for the rows carried (one
+// (K m_active) x 6 times 6 x 6 product per node) plus O(m^2 K^2) for W,
+// against O(N K m) block solves of 6 x 6 (four times the work per node) for
+// X = C H^T. The correction X f is then a single solve of A dq = H^T f.
+//
+// Held nodes are decoupled rows of A (identity, no neighbours): a contact
+// gives them no entry, and their zero gain stops what is carried across them.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "physics/block_tridiagonal.h"
+
+namespace coilsim::physics {
+
+class ContactSpaceCompliance {
+ public:
+  // Sizes the workspace for `node_count` nodes and up to `max_contacts`
+  // contacts with 4 nodes each; Update and Compute do not allocate after.
+  void Resize(int node_count, int max_contacts);
+
+  // The diagonal blocks of C for the factorised `system` (O(N)); call after
+  // each factorisation, before Compute.
+  void Update(const BlockTridiagonal& system);
+
+  // Entries of H: contact `contact` moves by `weight` times the
+  // translation of `node` (1, signed; the other segment of a self-contact
+  // enters with negative weights).
+  void ClearEntries() { entries_.clear(); }
+  void AddEntry(int contact, int node, double weight) { entries_.push_back({node, contact, weight}); }
+
+  // W (k m x k m, m/N) for contacts 0 .. m-1 with k = 3 (frame rows
+  // [n t s] of frames[a]) or k = 1 (the normal: row 0 alone). Sorts the
+  // entries; Update must have been called for the factorised system.
+  void Compute(int k, const std::vector<Eigen::Matrix3d>& frames, int m, Eigen::Ref<Eigen::MatrixXd> w);
+
+  const Mat6& inverse_diagonal(int i) const { return inverse_diagonal_[i]; }
+
+ private:
+  struct Entry {
+    int node;
+    int contact;
+    double weight;
+  };
+  template <int K>
+  void ComputeK(const std::vector<Eigen::Matrix3d>& frames, int m, Eigen::Ref<Eigen::MatrixXd> w);
+
+  const BlockTridiagonal* system_ = nullptr;
+  std::vector<Mat6> inverse_diagonal_;  // C_jj
+  std::vector<Entry> entries_;
+  std::vector<int> slot_of_contact_;    // row block of a contact in carried_, -1: not yet reached
+  std::vector<int> contact_of_slot_;
+  Eigen::MatrixXd carried_;             // (3 max_contacts) x 6: the rows Z_a, K per slot
+  Eigen::MatrixXd carried_next_;        // the same, workspace of one propagation
+  Eigen::MatrixXd pairs_;               // (3 max_contacts) x 3: Z Y for one entry
+};
+
+}  // namespace coilsim::physics

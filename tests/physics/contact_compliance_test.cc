@@ -1,0 +1,153 @@
+// The contact-space compliance W = H A^-1 H^T from the chain's factors,
+// checked against the dense inverse of the same matrix (Eigen's LLT).
+#include "physics/contact_compliance.h"
+
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+namespace coilsim::physics {
+namespace {
+
+struct Chain {
+  BlockTridiagonal a;
+  Eigen::MatrixXd dense;
+};
+
+// A random SPD block-tridiagonal matrix; node `held` (if >= 0) decoupled
+// with an identity row, as free_motion.cc sets a held node.
+Chain RandomChain(int n, int held, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Chain c;
+  c.a.Resize(n);
+  for (int i = 0; i < n; ++i) {
+    Mat6 g;
+    for (int r = 0; r < 6; ++r)
+      for (int k = 0; k < 6; ++k) g(r, k) = u(*rng);
+    c.a.diag(i) = g * g.transpose() + 8.0 * Mat6::Identity();
+    if (i + 1 < n) {
+      for (int r = 0; r < 6; ++r)
+        for (int k = 0; k < 6; ++k) c.a.upper(i)(r, k) = 1.5 * u(*rng);
+    }
+  }
+  if (held >= 0) {
+    c.a.diag(held).setIdentity();
+    if (held > 0) c.a.upper(held - 1).setZero();
+    if (held + 1 < n) c.a.upper(held).setZero();
+  }
+  c.dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) {
+    c.dense.block<6, 6>(6 * i, 6 * i) = c.a.diag(i);
+    if (i + 1 < n) {
+      c.dense.block<6, 6>(6 * i, 6 * i + 6) = c.a.upper(i);
+      c.dense.block<6, 6>(6 * i + 6, 6 * i) = c.a.upper(i).transpose();
+    }
+  }
+  return c;
+}
+
+Eigen::Matrix3d RandomFrame(std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) m(r, k) = u(*rng);
+  const Eigen::HouseholderQR<Eigen::Matrix3d> qr(m);
+  return Eigen::Matrix3d(qr.householderQ()).transpose();  // orthonormal rows
+}
+
+TEST(InverseDiagonal, MatchesTheDenseInverse) {
+  std::mt19937 rng(3);
+  const Chain c = RandomChain(17, 9, &rng);
+  BlockTridiagonal a = c.a;
+  ASSERT_TRUE(a.Factorize());
+  std::vector<Mat6> diag;
+  a.InverseDiagonal(&diag);
+  const Eigen::MatrixXd inverse = c.dense.llt().solve(Eigen::MatrixXd::Identity(c.dense.rows(), c.dense.cols()));
+  ASSERT_EQ(diag.size(), 17u);
+  for (int i = 0; i < 17; ++i) {
+    const Mat6 expected = inverse.block<6, 6>(6 * i, 6 * i);
+    EXPECT_LT((diag[i] - expected).norm(), 1e-12 * expected.norm()) << "node " << i;
+  }
+}
+
+// Contacts with 2 or 4 nodes (signed weights, as a self-contact), nodes
+// shared between contacts, one entry at the held node left out as the
+// response leaves it out, contacts listed out of node order.
+void CheckAgainstDense(int k, unsigned seed) {
+  std::mt19937 rng(seed);
+  const int n = 23;
+  const int held = 15;
+  const Chain c = RandomChain(n, held, &rng);
+  BlockTridiagonal a = c.a;
+  ASSERT_TRUE(a.Factorize());
+  const Eigen::MatrixXd inverse = c.dense.llt().solve(Eigen::MatrixXd::Identity(6 * n, 6 * n));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<int> element(0, n - 2);
+  const int m = 9;
+  std::vector<Eigen::Matrix3d> frames(m);
+  ContactSpaceCompliance compliance;
+  compliance.Resize(n, m);
+  compliance.Update(a);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(k * m, 6 * n);  // H, rows k per contact
+  for (int ci = 0; ci < m; ++ci) {
+    frames[ci] = RandomFrame(&rng);
+    const int e = ci == 0 ? 3 : element(rng);  // contacts 0 and 1 share node 4
+    const double xi = u(rng);
+    int nodes[4] = {e, e + 1, -1, -1};
+    double weights[4] = {1.0 - xi, xi, 0.0, 0.0};
+    int count = 2;
+    if (ci == 1) {
+      nodes[0] = 4;
+      nodes[1] = 5;
+    }
+    if (ci % 3 == 2) {  // a self-contact: the other segment with negative weights
+      const int o = element(rng);
+      const double eta = u(rng);
+      nodes[2] = o;
+      nodes[3] = o + 1;
+      weights[2] = -(1.0 - eta);
+      weights[3] = -eta;
+      count = 4;
+    }
+    if (ci == 4) {  // a contact at the held node
+      nodes[0] = held - 1;
+      nodes[1] = held;
+    }
+    for (int i = 0; i < count; ++i) {
+      if (nodes[i] == held) continue;
+      compliance.AddEntry(ci, nodes[i], weights[i]);
+      h.block(k * ci, 6 * nodes[i], k, 3) += weights[i] * frames[ci].topRows(k);
+    }
+  }
+  const Eigen::MatrixXd expected = h * inverse * h.transpose();
+  Eigen::MatrixXd w = Eigen::MatrixXd::Constant(k * m, k * m, 99.0);  // overwritten
+  compliance.Compute(k, frames, m, w);
+  EXPECT_LT((w - expected).norm(), 1e-12 * expected.norm());
+  EXPECT_LT((w - w.transpose()).norm(), 1e-12 * expected.norm());
+}
+
+TEST(ContactSpaceCompliance, FrameRowsMatchTheDenseInverse) {
+  for (unsigned seed = 1; seed <= 5; ++seed) CheckAgainstDense(3, seed);
+}
+
+TEST(ContactSpaceCompliance, NormalsMatchTheDenseInverse) {
+  for (unsigned seed = 1; seed <= 5; ++seed) CheckAgainstDense(1, seed);
+}
+
+TEST(ContactSpaceCompliance, NoEntriesGiveZero) {
+  std::mt19937 rng(1);
+  const Chain c = RandomChain(5, -1, &rng);
+  BlockTridiagonal a = c.a;
+  ASSERT_TRUE(a.Factorize());
+  ContactSpaceCompliance compliance;
+  compliance.Resize(5, 2);
+  compliance.Update(a);
+  std::vector<Eigen::Matrix3d> frames(2, Eigen::Matrix3d::Identity());
+  Eigen::MatrixXd w = Eigen::MatrixXd::Constant(6, 6, 1.0);
+  compliance.Compute(3, frames, 2, w);
+  EXPECT_EQ(w.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace coilsim::physics
