@@ -105,11 +105,16 @@ namespace {
 // candidate triangles, with the outward direction from its nearest wall point.
 double SignedWallDistance(const WallModel& wall, const std::vector<int>& candidates, const Vec3& x, Vec3* towards_lumen) {
   const auto& v = wall.mesh().vertices_m;
+  const WallGrid& grid = wall.grid();
   double nearest = std::numeric_limits<double>::infinity();
   Vec3 on_wall = x;
   int triangle = -1;
   TriangleFeature feature = TriangleFeature::kFace;
   for (int f : candidates) {
+    // A triangle whose bounding sphere is no nearer than the nearest so far
+    // cannot be nearer (exact: the bound never exceeds the distance).
+    const double limit = nearest + grid.sphere_radius(f);
+    if ((x - grid.sphere_center(f)).squaredNorm() >= limit * limit) continue;
     const Eigen::Vector3i& t = wall.mesh().triangles[f];
     TriangleFeature where;
     const Vec3 y = ClosestPointOnTriangle(x, v[t[0]], v[t[1]], v[t[2]], &where);
@@ -158,13 +163,34 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
   double nearest = std::numeric_limits<double>::infinity();
   SegmentTriangleClosest best;
   const auto& v = wall.mesh().vertices_m;
+  const WallGrid& grid = wall.grid();
+  // The candidate whose bounding sphere comes nearest is measured first; the
+  // others only where their sphere comes nearer than the nearest so far (a
+  // lower bound of their distance: skipping the rest changes nothing but the
+  // choice among exact ties, triangles sharing the nearest edge or vertex).
+  int first = -1;
+  double first_bound = std::numeric_limits<double>::infinity();
   for (int f : candidates) {
+    const double bound = std::sqrt(SquaredDistanceToSegment(grid.sphere_center(f), p, q)) - grid.sphere_radius(f);
+    if (bound < first_bound) {
+      first_bound = bound;
+      first = f;
+    }
+  }
+  auto measure = [&](int f) {
     const Eigen::Vector3i& t = wall.mesh().triangles[f];
     const SegmentTriangleClosest c = ClosestSegmentTriangle(p, q, v[t[0]], v[t[1]], v[t[2]]);
-    if (c.distance >= nearest) continue;
+    if (c.distance >= nearest) return;
     nearest = c.distance;
     best = c;
     out.triangle = f;
+  };
+  if (first >= 0) measure(first);
+  for (int f : candidates) {
+    if (f == first) continue;
+    const double limit = nearest + grid.sphere_radius(f);
+    if (SquaredDistanceToSegment(grid.sphere_center(f), p, q) >= limit * limit) continue;
+    measure(f);
   }
   if (out.triangle < 0) return out;
   const Vec3& pseudo_normal = wall.FeatureNormal(out.triangle, best.feature);

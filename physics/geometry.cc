@@ -89,6 +89,13 @@ Vec3 ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+double SquaredDistanceToSegment(const Vec3& x, const Vec3& p, const Vec3& q) {
+  const Vec3 axis = q - p;
+  const double length2 = axis.squaredNorm();
+  const double s = length2 > 0.0 ? std::clamp((x - p).dot(axis) / length2, 0.0, 1.0) : 0.0;
+  return (x - (p + s * axis)).squaredNorm();
+}
+
 SegmentTriangleClosest ClosestSegmentTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
                                               const Vec3& c) {
   SegmentTriangleClosest best;

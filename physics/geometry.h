@@ -15,6 +15,10 @@ struct SegmentSegmentClosest {
   Vec3 p2;         // m, closest point on the second segment
   double distance = 0.0;  // m
 };
+
+// Squared distance (m^2) from point x to the segment (p, q).
+double SquaredDistanceToSegment(const Vec3& x, const Vec3& p, const Vec3& q);
+
 SegmentSegmentClosest ClosestSegmentSegment(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2);
 
 // The feature of triangle (a, b, c) a closest point lies on: the face's

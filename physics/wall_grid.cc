@@ -6,17 +6,6 @@
 #include "physics/wall.h"
 
 namespace coilsim::physics {
-namespace {
-
-double SquaredDistanceToSegment(const Vec3& x, const Vec3& p, const Vec3& q) {
-  const Vec3 axis = q - p;
-  const double length2 = axis.squaredNorm();
-  const double s = length2 > 0.0 ? std::clamp((x - p).dot(axis) / length2, 0.0, 1.0) : 0.0;
-  return (x - (p + s * axis)).squaredNorm();
-}
-
-}  // namespace
-
 void WallGrid::Build(const WallMesh& mesh) {
   const auto& v = mesh.vertices_m;
   const int nf = static_cast<int>(mesh.triangles.size());

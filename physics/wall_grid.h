@@ -34,6 +34,12 @@ class WallGrid {
   void Query(const Vec3& p, const Vec3& q, double reach_m, int max_count, std::vector<uint32_t>* stamp,
              uint32_t* stamp_value, std::vector<int>* out) const;
 
+  // Triangle f's bounding sphere (m): the centroid and the farthest vertex
+  // from it. Its distance to a point or segment less the radius is a lower
+  // bound of the triangle's (the exact tests skip what it rules out).
+  const Vec3& sphere_center(int f) const { return sphere_center_m_[f]; }
+  double sphere_radius(int f) const { return sphere_radius_m_[f]; }
+
  private:
   Vec3 origin_m_ = Vec3::Zero();  // m, corner of cell (0, 0, 0)
   double cell_m_ = 1.0;           // m, cell edge

@@ -2,7 +2,9 @@
 // speed, then times a number of steps at the case's push speed and prints the
 // median / p90 / max step time with the mean contact count, Gauss-Seidel sweeps
 // and projection passes. A tool for profiling the contact step (run it under
-// `perf record`); `make bench` uses the Google Benchmark executables.
+// `perf record`, with COILSIM_PROFILE_NO_SURVEY=1 to leave out the O(N^2)
+// penetration survey after each step); `make bench` uses the Google Benchmark
+// executables.
 //   coilsim_step_profile CASE.json DEPLOYED_MM [STEPS] [SETUP_SPEED_MM_PER_S]
 #include <algorithm>
 #include <chrono>
@@ -49,6 +51,8 @@ int main(int argc, char** argv) {
   double contacts = 0, sweeps = 0, passes = 0, wall_pen = 0, self_pen = 0;
   int not_converged = 0, capped = 0;
   coilsim::physics::StepTimings sum;
+  const char* no_survey = std::getenv("COILSIM_PROFILE_NO_SURVEY");
+  const bool survey_each_step = no_survey == nullptr || std::string(no_survey) != "1";
   for (int k = 0; k < steps; ++k) {
     const auto a = std::chrono::steady_clock::now();
     coilsim::physics::Step(c.model, input, &data);
@@ -64,9 +68,11 @@ int main(int argc, char** argv) {
     contacts += s.count;
     sweeps += s.iterations;
     passes += s.projection_passes;
-    const coilsim::physics::PenetrationSurvey survey = coilsim::physics::SurveyPenetration(c.model, &data);
-    wall_pen = std::max(wall_pen, survey.max_wall_penetration_m);
-    self_pen = std::max(self_pen, survey.max_self_penetration_m);
+    if (survey_each_step) {
+      const coilsim::physics::PenetrationSurvey survey = coilsim::physics::SurveyPenetration(c.model, &data);
+      wall_pen = std::max(wall_pen, survey.max_wall_penetration_m);
+      self_pen = std::max(self_pen, survey.max_self_penetration_m);
+    }
     if (s.projection_passes >= c.model.contact.projection_passes) ++capped;
     if (s.count > 0 && s.solver_status != coilsim::physics::ContactSolverStatus::kConverged) ++not_converged;
   }
