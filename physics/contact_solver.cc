@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace coilsim::physics {
 namespace {
@@ -17,7 +18,8 @@ V3 BoundaryDirection(double mu, double phi) { return V3(1.0, -mu * std::cos(phi)
 // Sliding solution of u = A r + b with u_n = 0 and u_T = lambda (cos phi, sin phi),
 // lambda >= 0, r = r_n g(phi), r_n >= 0. Returns false when none is found.
 // The slip angle phi is the root of cross(phi) = (cos, sin) x u_T(phi) with
-// dot(phi) = (cos, sin) . u_T >= 0. Newton's method from phi0 (the direction
+// dot(phi) = (cos, sin) . u_T >= 0. Newton's method (derivative in closed
+// form) from phi0 (the direction
 // opposite the stick solution's tangential force, usually next to the root)
 // finds it in a few evaluations; failing that, a scan outward from phi0
 // brackets a root and false position (Illinois) refines it.
@@ -25,17 +27,23 @@ bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, V3* r) {
   struct Sample {
     bool ok = false;  // r_n >= 0 with a positive normal compliance along g
     double rn = 0.0, cross = 0.0, dot = 0.0;
+    double slope = 0.0;  // d cross / d phi
   };
   auto evaluate = [&](double phi) {
     Sample e;
-    const V3 g = BoundaryDirection(mu, phi);
+    const double c = std::cos(phi), s = std::sin(phi);
+    const V3 g(1.0, -mu * c, -mu * s);
+    const V3 dg(0.0, mu * s, -mu * c);  // d g / d phi
     const double ag_n = a.row(0).dot(g);
     if (!(ag_n > 0.0)) return e;
     e.rn = -b[0] / ag_n;
-    const V3 u = a * (e.rn * g) + b;
-    const double c = std::cos(phi), s = std::sin(phi);
+    const double drn = b[0] * a.row(0).dot(dg) / (ag_n * ag_n);
+    const V3 ag = a * g;
+    const V3 u = e.rn * ag + b;
+    const V3 du = drn * ag + e.rn * (a * dg);
     e.cross = c * u[2] - s * u[1];
     e.dot = c * u[1] + s * u[2];
+    e.slope = -s * u[2] + c * du[2] - c * u[1] - s * du[1];
     e.ok = e.rn >= 0.0;
     return e;
   };
@@ -57,12 +65,8 @@ bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, V3* r) {
       if (accept(phi, e)) return true;
       break;
     }
-    const double dphi = 1e-7;
-    const Sample hi = evaluate(phi + dphi), lo = evaluate(phi - dphi);
-    if (!hi.ok || !lo.ok) break;
-    const double slope = (hi.cross - lo.cross) / (2.0 * dphi);
-    if (!(std::abs(slope) > 0.0)) break;
-    const double step = std::clamp(-e.cross / slope, -0.5, 0.5);
+    if (!(std::abs(e.slope) > 0.0)) break;
+    const double step = std::clamp(-e.cross / e.slope, -0.5, 0.5);
     phi += step;
     if (std::abs(step) < 1e-13) {
       const Sample f = evaluate(phi);
@@ -113,14 +117,14 @@ bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, V3* r) {
   return false;
 }
 
-// Exact solution of one contact's problem u = A r + b (open, stick or slide);
-// `r` holds the previous value on entry (used only by the fallback).
-void SolveLocal(const M3& a, const V3& b, double mu, V3* r) {
+// Exact solution of one contact's problem u = A r + b (open, stick or slide;
+// `lu`: A's factors); `r` holds the previous value on entry (used only by the
+// fallback).
+void SolveLocal(const M3& a, const Eigen::PartialPivLU<M3>& lu, const V3& b, double mu, V3* r) {
   if (b[0] >= 0.0) {  // separating without this contact's force
     r->setZero();
     return;
   }
-  const Eigen::PartialPivLU<M3> lu(a);
   const V3 stick = -lu.solve(b);
   if (stick.allFinite() && stick[0] > 0.0 && stick.tail<2>().norm() <= mu * stick[0]) {
     *r = stick;
@@ -193,6 +197,11 @@ ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, con
   u.noalias() = w * r;
   u += q;
   ContactSolverStats stats;
+  // The diagonal blocks' factors, once per solve (the sweeps reuse them);
+  // the storage grows to the largest problem seen, then is reused.
+  thread_local std::vector<Eigen::PartialPivLU<M3>> factors;
+  if (factors.size() < static_cast<size_t>(m)) factors.resize(m);
+  for (Eigen::Index c = 0; c < m; ++c) factors[c].compute(M3(w.block<3, 3>(3 * c, 3 * c)));
   stats.residual = NaturalMapResidual(q, mu, r, u);
   while (stats.residual > params.tolerance && stats.iterations < params.max_iterations) {
     for (Eigen::Index c = 0; c < m; ++c) {
@@ -200,7 +209,7 @@ ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, con
       const V3 old = r.segment<3>(3 * c);
       const V3 b = u.segment<3>(3 * c) - a * old;  // free displacement of this contact, others fixed
       V3 rc = old;
-      SolveLocal(a, b, mu[c], &rc);
+      SolveLocal(a, factors[c], b, mu[c], &rc);
       const V3 delta = rc - old;
       if (delta.squaredNorm() > 0.0) {
         r.segment<3>(3 * c) = rc;
