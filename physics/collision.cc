@@ -168,13 +168,19 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
   // others only where their sphere comes nearer than the nearest so far (a
   // lower bound of their distance: skipping the rest changes nothing but the
   // choice among exact ties, triangles sharing the nearest edge or vertex).
-  int first = -1;
+  // The squared distances of the spheres' centres, kept for the second loop
+  // (storage grows to the longest candidate list, then is reused).
+  thread_local std::vector<double> center_d2;
+  if (center_d2.size() < candidates.size()) center_d2.resize(candidates.size());
+  size_t first = candidates.size();
   double first_bound = std::numeric_limits<double>::infinity();
-  for (int f : candidates) {
-    const double bound = std::sqrt(SquaredDistanceToSegment(grid.sphere_center(f), p, q)) - grid.sphere_radius(f);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const int f = candidates[i];
+    center_d2[i] = SquaredDistanceToSegment(grid.sphere_center(f), p, q);
+    const double bound = std::sqrt(center_d2[i]) - grid.sphere_radius(f);
     if (bound < first_bound) {
       first_bound = bound;
-      first = f;
+      first = i;
     }
   }
   auto measure = [&](int f) {
@@ -185,11 +191,12 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
     best = c;
     out.triangle = f;
   };
-  if (first >= 0) measure(first);
-  for (int f : candidates) {
-    if (f == first) continue;
+  if (first < candidates.size()) measure(candidates[first]);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (i == first) continue;
+    const int f = candidates[i];
     const double limit = nearest + grid.sphere_radius(f);
-    if (SquaredDistanceToSegment(grid.sphere_center(f), p, q) >= limit * limit) continue;
+    if (center_d2[i] >= limit * limit) continue;
     measure(f);
   }
   if (out.triangle < 0) return out;

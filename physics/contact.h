@@ -49,9 +49,15 @@ struct ContactParams {
   // this long, so that the coil relaxes before it is pushed again.
   double jam_hold_s = 0.02;  // s
   // Gauss-Seidel stopping test in scaled units (lengths in wire diameters):
-  // 1e-4 d is 25 nm for a 10 coil, 200 times below the 5 um penetration
-  // budget; warm-started from the last step.
-  ContactSolverParams solver{1e-4, 500};
+  // 1e-3 d is 0.25 um for a 10 coil, 4 times below the projection tolerance
+  // and 20 times below the 5 um penetration budget; warm-started from the
+  // last step. Below it, where parallel turns press on each other with
+  // nearly redundant contacts, the residual crawls while the force is
+  // redistributed among them: at 1e-4 a whole sphere-3d deployment spent 4
+  // times the solve time and 575 of its steps stopped at 500 sweeps
+  // unconverged, for a CESR within the spread of round-off-level changes
+  // (docs/BENCHMARKS.md).
+  ContactSolverParams solver{1e-3, 500};
 };
 
 }  // namespace coilsim::physics

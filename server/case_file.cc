@@ -369,7 +369,7 @@ const char* DefaultPhantomCaseJson() {
     "alarm_distance_mm": 0.05,
     "wall_friction": 0.3,
     "self_friction": 0.2,
-    "tolerance": 0.0001,
+    "tolerance": 0.001,
     "max_iterations": 500,
     "max_contacts": 800
   }
