@@ -64,18 +64,16 @@ void ContactSpaceCompliance::ComputeK(const std::vector<Eigen::Matrix3d>& frames
       if (active > 0) {  // pairs (n_k < j, n_l = j) and their transposes
         auto s = pairs_.topLeftCorner(K * active, K);
         s.noalias() = carried_.topRows(K * active) * y;
-        // Only W(a, b) here, down the columns of b (the transposes are
-        // added once at the end: writing across the rows of a large W was
-        // bound by cache misses).
         for (int slot = 0; slot < active; ++slot) {
           const int a = contact_of_slot_[slot];
           w.block<K, K>(K * a, K * ef.contact) += s.template middleRows<K>(K * slot);
+          w.block<K, K>(K * ef.contact, K * a) += s.template middleRows<K>(K * slot).transpose();
         }
       }
-      for (size_t g = e; g < end; ++g) {  // pairs at node j: both orders, halved (doubled below)
+      for (size_t g = e; g < end; ++g) {  // pairs at node j
         const Entry& eg = entries_[g];
         w.block<K, K>(K * eg.contact, K * ef.contact).noalias() +=
-            (0.5 * eg.weight * frames[eg.contact].template topRows<K>()) * y.template topRows<3>();
+            (eg.weight * frames[eg.contact].template topRows<K>()) * y.template topRows<3>();
       }
     }
     for (size_t g = e; g < end; ++g) {  // the entries at j join the carried rows
@@ -90,16 +88,6 @@ void ContactSpaceCompliance::ComputeK(const std::vector<Eigen::Matrix3d>& frames
       carried_.block<K, 3>(K * slot, 0) += eg.weight * frames[eg.contact].template topRows<K>();
     }
     e = end;
-  }
-  // W = A + A^T, A what was gathered above.
-  const Eigen::Index n = K * m;
-  for (Eigen::Index c = 0; c < n; ++c) {
-    for (Eigen::Index r = 0; r < c; ++r) {
-      const double v = w(r, c) + w(c, r);
-      w(r, c) = v;
-      w(c, r) = v;
-    }
-    w(c, c) *= 2.0;
   }
 }
 

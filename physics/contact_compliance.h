@@ -14,8 +14,8 @@
 // Sweeping the nodes in order, each contact carries the row
 // Z_a(j) = sum_{k: n_k < j} r_k (-G_{n_k}) ... (-G_{j-1}) (K x 6), and at
 // every node j that a contact touches, Z_a(j) C_jj r_l^T adds the pairs
-// (n_k < j, n_l = j) to W_ab (their transposes, W_ba, are added once at the
-// end: W = A + A^T); pairs at one node use C_jj directly. The cost is O(N K m) for the rows carried (one
+// (n_k < j, n_l = j) to W_ab and their transposes to W_ba; pairs at one node
+// use C_jj directly. The cost is O(N K m) for the rows carried (one
 // (K m_active) x 6 times 6 x 6 product per node) plus O(m^2 K^2) for W,
 // against O(N K m) block solves of 6 x 6 (four times the work per node) for
 // X = C H^T. The correction X f is then a single solve of A dq = H^T f.
