@@ -2,7 +2,8 @@
 # Runs the benchmarks, keeps their outputs under BUILD/bench/ and writes
 # docs/BENCHMARKS.md (scripts/bench_report.py). Takes about an hour on the
 # 2-core machine: most of it is the whole deployments (set COILSIM_BENCH_QUICK=1
-# to skip them).
+# to skip them; COILSIM_BENCH_KEEP=1 keeps a whole deployment whose result is
+# already in BUILD/bench/, from an earlier run of the same code).
 set -euo pipefail
 build="${1:-build}"
 out="$build/bench"
@@ -18,10 +19,11 @@ echo "bench: segmentation of the 256^3 aneurism.vti, end to end and per stage (s
 if [ -e ../shared/data/volumes/aneurism.vti ]; then
   "$build/bin/coilsim_segment_bench" | tee "$out/segment.txt"
 fi
+keep() { [ "${COILSIM_BENCH_KEEP:-0}" = 1 ] && [ -s "$out/$1.result.json" ] && [ -s "$out/$1.timeline.csv" ]; }
 if [ "${COILSIM_BENCH_QUICK:-0}" != 1 ]; then
   echo "bench: whole first-coil deployment into the 6 mm sphere at h = 1 ms and h = 10 ms (timelines)"
-  "$build/bin/coilsim-server" --batch --case server/cases/sphere-3d.json --result "$out/sphere-3d-h1ms.result.json" \
-    --timeline "$out/sphere-3d-h1ms.timeline.csv"
+  keep sphere-3d-h1ms || "$build/bin/coilsim-server" --batch --case server/cases/sphere-3d.json \
+    --result "$out/sphere-3d-h1ms.result.json" --timeline "$out/sphere-3d-h1ms.timeline.csv"
   python3 - "$out/sphere-3d-h10ms.json" <<'PY'
 import json, sys
 c = json.load(open("server/cases/sphere-3d.json"))
@@ -29,10 +31,10 @@ c["name"] = "sphere-3d-h10ms"
 c["time_step_s"] = 0.01
 json.dump(c, open(sys.argv[1], "w"), indent=1)
 PY
-  "$build/bin/coilsim-server" --batch --case "$out/sphere-3d-h10ms.json" --result "$out/sphere-3d-h10ms.result.json" \
-    --timeline "$out/sphere-3d-h10ms.timeline.csv" || true
+  keep sphere-3d-h10ms || "$build/bin/coilsim-server" --batch --case "$out/sphere-3d-h10ms.json" \
+    --result "$out/sphere-3d-h10ms.result.json" --timeline "$out/sphere-3d-h10ms.timeline.csv" || true
   echo "bench: a whole embolization, five coils of 200 beams (1000 beams) into a 7 mm sphere (timeline)"
-  "$build/bin/coilsim-server" --batch --case server/cases/embolization-7mm.json \
+  keep embolization-7mm || "$build/bin/coilsim-server" --batch --case server/cases/embolization-7mm.json \
     --gesture server/gestures/embolize-5.json --result "$out/embolization-7mm.result.json" \
     --timeline "$out/embolization-7mm.timeline.csv" || true
 fi

@@ -71,9 +71,9 @@ def pen(result_path):
 
 STAGES = [("free_motion_ms", "free motion (assembly, block LDL^T, solve, line search)"),
           ("detection_ms", "main collision detection (wall grid + exact distances, coil-coil broad phase)"),
-          ("compliance_ms", "X = C H^T (block-tridiagonal solves) and W"),
+          ("compliance_ms", "W = H C H^T from the chain's factors (carried rows), and the wall's W"),
           ("solve_ms", "Gauss-Seidel (local Signorini-Coulomb solves)"),
-          ("correction_ms", "correction X f and the wall loads"),
+          ("correction_ms", "correction C H^T f (one solve) and the wall loads"),
           ("passes_ms", "projection passes (detection + normal-only response)")]
 
 
@@ -95,6 +95,8 @@ def summarise(rows):
         "pen_max_um": 1e6 * max(max(float(r["max_wall_penetration_m"]), float(r["max_self_penetration_m"])) for r in rows),
         # (timelines before the status column count no jam)
         "jammed": sum(1 for r in rows if r.get("status") == "jammed"),
+        "ok_mean": (lambda ok: sum(ok) / len(ok) if ok else float("nan"))(
+            [float(r["step_time_ms"]) for r in rows if r.get("status", "ok") == "ok"]),
         "obstacle_median": statistics.median(int(float(r.get("obstacle_contacts") or 0)) for r in rows),
     }
     if rows[0].get("passes_ms") not in (None, ""):
@@ -142,11 +144,37 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   catheter's mouth gave a contact at held nodes, with zero compliance: non-finite, every step of the
   fourth coil undone; such contacts are left out (HeldContact).
 
-What is left: at full deployment (150-220 contacts) the cost is spread over the compliance X = C H^T
-(O(N m), already at several GFlop/s), the dense Gauss-Seidel (O(m^2) per sweep, often hundreds of
-sweeps to the 1e-4 tolerance because contacts along a stiff chain are strongly coupled), and the
-projection passes. Reaching 1 ms needs a different solver structure (an O(N + m) sweep on the chain,
-or a Newton-type solve of the contact problem), not more tuning of this one."""
+- **Compliance from the chain's factors** (third day, `physics/contact_compliance.h`). X = C H^T was
+  3m block-tridiagonal solves of the whole chain, then W = H X. W is now gathered from the factors the
+  free motion already has: the diagonal blocks of C by Takahashi's recurrence, and each contact's row
+  carried along the chain through the gains (C_ij = (-G_i) ... (-G_{j-1}) C_jj), so each node costs one
+  (3 m_active) x 6 by 6 x 6 product; the correction is a single solve with H^T f. Checked against the
+  dense inverse (`tests/physics/contact_compliance_test.cc`). Compliance stage 1.40 -> 0.23 ms at
+  41 contacts and 4.16 -> 1.21 ms at about 150 (step_profile, one run each); `BM_ContactCompliance`
+  against `BM_ContactComplianceByColumns` above measures the two ways on the same chain.
+- **Wall candidates pruned by their bounding spheres.** A triangle's sphere (centroid, farthest
+  vertex) bounds its distance from below: the candidate with the nearest sphere is measured first and
+  the others only where their sphere comes nearer than the nearest so far (of about 107 candidates per
+  segment, 17 are measured). Exact but for ties between triangles sharing the nearest edge or vertex.
+  Step at 43 mm: 4.97 -> 2.37 ms.
+- **Contact solve.** The diagonal 3x3 blocks are factorised once per solve; the sliding Newton takes
+  its derivative in closed form. The stopping residual is 1e-3 wire diameters (0.25 um; was 1e-4): traced
+  sweep by sweep, the residual reached 1e-3 in about 40 sweeps and then crawled (about 0.7 % a sweep)
+  while parallel turns' nearly redundant contacts redistributed their force, so that 575 steps of the
+  sphere-3d deployment stopped unconverged at 500 sweeps; the same deployment at 1e-3: solve stage
+  1.94 -> 0.49 ms mean, no step at the cap, CESR 33.9 % against 34.5 % (at 1e-4; 32.5 % at 3e-4:
+  the spread of round-off-level changes), overlaps <= 1.0 um either way. Symmetric sweeps
+  (alternating direction) and over-relaxation (1.3, 1.6) were tried and made it slower (measured).
+- Tried and not kept: taking into the projection passes every contact within 5 or 20 um (not only
+  1 um) cut the passes per step from 3.7 to 2.6 at 52 mm but not their time.
+
+What is left: the median step (about 60 contacts) is now spent mostly in collision detection, the
+main one and the projection passes' (about 60 % of the samples: exact segment-triangle distances,
+the grid query and the bounds), then the compliance; the tail (150-280 contacts) in the dense
+Gauss-Seidel (O(m^2) per sweep) and the compliance (O(N m) rows carried, O(m^2) pairs). Reaching
+1 ms needs fewer exact wall tests per segment (a tighter bound than a triangle's sphere, or the last
+nearest triangle's neighbourhood first) and fewer passes, and for the tail a solver whose sweep is
+not O(m^2); the five-coil embolization needs detached coils that move."""
 
 
 def main():
@@ -227,13 +255,13 @@ def main():
                if load_json(os.path.join(bench, 'embolization-7mm.result.json'))
                else "no result file: the run was stopped before its end (see the coil table)."))
         add("")
-        add("| coil | steps | median ms | p90 ms | p99 ms | steps/s (1 / mean) | contacts median / max | of them with detached coils (median) | jammed steps | max overlap |")
-        add("|---|---|---|---|---|---|---|---|---|---|")
+        add("| coil | steps | median ms | p90 ms | p99 ms | steps/s (1 / mean) | steps/s of the steps not jammed | contacts median / max | of them with detached coils (median) | jammed steps | max overlap |")
+        add("|---|---|---|---|---|---|---|---|---|---|---|")
         for coil in sorted({int(r["active_coil"]) for r in rows}):
             part = [r for r in rows if int(r["active_coil"]) == coil]
             c_ = summarise(part)
             add(f"| {coil} ({200 * (coil + 1)} beams in the sac) | {c_['steps']} | {c_['median']:.2f} | {c_['p90']:.2f} | "
-                f"{c_['p99']:.2f} | {1e3 / c_['mean']:.0f} | {c_['contacts_median']:.0f} / {c_['contacts_max']} | "
+                f"{c_['p99']:.2f} | {1e3 / c_['mean']:.0f} | {1e3 / c_['ok_mean']:.0f} | {c_['contacts_median']:.0f} / {c_['contacts_max']} | "
                 f"{c_['obstacle_median']:.0f} | {c_['jammed']} | {c_['pen_max_um']:.1f} um |")
         add("")
         result = load_json(os.path.join(bench, "embolization-7mm.result.json"))
@@ -259,8 +287,11 @@ def main():
             if reached == 4:
                 last = [r for r in emb[0] if int(r["active_coil"]) == 4]
                 rate = 1e3 / summarise(last)["mean"]
+                ok_rate = 1e3 / summarise(last)["ok_mean"]
                 add(f"1000 beams with contacts at >= 60 steps/s: **{'met' if rate >= 60 else 'not met'}** "
-                    f"({rate:.0f} steps/s over the last coil of the embolization).")
+                    f"({rate:.0f} steps/s over the last coil of the embolization, {ok_rate:.0f} over its steps "
+                    f"that were not jammed; 200 of the 1000 beams are simulated, the 800 of the detached coils are "
+                    f"fixed obstacles).")
             else:
                 add(f"1000 beams with contacts at >= 60 steps/s: **not measured** — the embolization run "
                     f"did not reach its fifth coil (it reached coil {reached}, {200 * (reached + 1)} beams in the sac).")
