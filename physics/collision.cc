@@ -290,6 +290,10 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   // is inside the lumen (so the side is known even when the free motion
   // crossed the wall), and the free-motion gap is that gap advanced by the
   // free displacement of the contact point along the normal (linearised).
+  // The start of the step (the last good pose, inside the lumen), when the
+  // step recorded it: a segment cannot be deeper behind the wall than it has
+  // travelled since, and a pass after a large correction must reach that far.
+  const CoilPose* step_start = d.last_good.pose.x_m.size() == pose.x_m.size() ? &d.last_good.pose : nullptr;
   if (model.wall) {
     const WallModel& wall = *model.wall;
     int last_element = -2;
@@ -318,7 +322,12 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
         // wall's indentation beyond the undeformed wall: the candidates must
         // reach that deep for its deepest point to be measured.
         const double sunk = WallIndentationBound(model, d, p0, q0);
-        const double reach = radius + alarm + moved + sunk;
+        double travel = moved;
+        if (step_start != nullptr) {
+          travel = std::max({travel, (pose.x_m[k] - step_start->x_m[k]).norm(),
+                             (pose.x_m[k + 1] - step_start->x_m[k + 1]).norm()});
+        }
+        const double reach = radius + alarm + travel + sunk;
         d.candidate_triangles.clear();
         d.wall_query.CandidateTriangles(wall, p0, q0, reach, slots, &d.candidate_triangles);
         near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, reach);

@@ -1,6 +1,7 @@
 #include "physics/contact_compliance.h"
 
 #include <algorithm>
+#include <cassert>
 
 namespace coilsim::physics {
 
@@ -16,27 +17,26 @@ void ContactSpaceCompliance::Resize(int node_count, int max_contacts) {
   pairs_.setZero(3 * max_contacts, 3);
 }
 
-void ContactSpaceCompliance::Update(const BlockTridiagonal& system) {
-  system_ = &system;
-  system.InverseDiagonal(&inverse_diagonal_);
-}
+void ContactSpaceCompliance::Update(const BlockTridiagonal& system) { system.InverseDiagonal(&inverse_diagonal_); }
 
-void ContactSpaceCompliance::Compute(int k, const std::vector<Eigen::Matrix3d>& frames, int m,
-                                     Eigen::Ref<Eigen::MatrixXd> w) {
+void ContactSpaceCompliance::Compute(const BlockTridiagonal& system, int k, const std::vector<Eigen::Matrix3d>& frames,
+                                     int m, Eigen::Ref<Eigen::MatrixXd> w) {
+  assert(m >= 0 && m <= static_cast<int>(slot_of_contact_.size()) && m <= static_cast<int>(frames.size()));
+  assert(system.block_count() == static_cast<int>(inverse_diagonal_.size()));
   if (k == 1) {
-    ComputeK<1>(frames, m, w);
+    ComputeK<1>(system, frames, m, w);
   } else {
-    ComputeK<3>(frames, m, w);
+    ComputeK<3>(system, frames, m, w);
   }
 }
 
 template <int K>
-void ContactSpaceCompliance::ComputeK(const std::vector<Eigen::Matrix3d>& frames, int m,
-                                      Eigen::Ref<Eigen::MatrixXd> w) {
+void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std::vector<Eigen::Matrix3d>& frames,
+                                      int m, Eigen::Ref<Eigen::MatrixXd> w) {
   using Rows = Eigen::Matrix<double, K, 3>;
   using Loads = Eigen::Matrix<double, 6, K>;
   w.setZero();
-  if (entries_.empty() || system_ == nullptr) return;
+  if (entries_.empty()) return;
   std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
     return a.node != b.node ? a.node < b.node : a.contact < b.contact;
   });
@@ -51,7 +51,7 @@ void ContactSpaceCompliance::ComputeK(const std::vector<Eigen::Matrix3d>& frames
     for (; at < j; ++at) {
       auto z = carried_.topRows(K * active);
       auto next = carried_next_.topRows(K * active);
-      next.noalias() = z * system_->gain(at);
+      next.noalias() = z * system.gain(at);
       z = -next;
     }
     size_t end = e;

@@ -22,6 +22,7 @@
 //
 // Held nodes are decoupled rows of A (identity, no neighbours): a contact
 // gives them no entry, and their zero gain stops what is carried across them.
+#include <cassert>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,19 +38,25 @@ class ContactSpaceCompliance {
   void Resize(int node_count, int max_contacts);
 
   // The diagonal blocks of C for the factorised `system` (O(N)); call after
-  // each factorisation, before Compute.
+  // each factorisation, before Compute (with the same system).
   void Update(const BlockTridiagonal& system);
 
   // Entries of H: contact `contact` moves by `weight` times the
   // translation of `node` (1, signed; the other segment of a self-contact
   // enters with negative weights).
   void ClearEntries() { entries_.clear(); }
-  void AddEntry(int contact, int node, double weight) { entries_.push_back({node, contact, weight}); }
+  void AddEntry(int contact, int node, double weight) {
+    assert(contact >= 0 && contact < static_cast<int>(slot_of_contact_.size()));
+    assert(node >= 0 && node < static_cast<int>(inverse_diagonal_.size()));
+    entries_.push_back({node, contact, weight});
+  }
 
-  // W (k m x k m, m/N) for contacts 0 .. m-1 with k = 3 (frame rows
-  // [n t s] of frames[a]) or k = 1 (the normal: row 0 alone). Sorts the
-  // entries; Update must have been called for the factorised system.
-  void Compute(int k, const std::vector<Eigen::Matrix3d>& frames, int m, Eigen::Ref<Eigen::MatrixXd> w);
+  // W (k m x k m, m/N) for contacts 0 .. m-1 (m <= max_contacts) with
+  // k = 3 (frame rows [n t s] of frames[a]) or k = 1 (the normal: row 0
+  // alone), from the factors of `system` (the one given to Update). Sorts
+  // the entries.
+  void Compute(const BlockTridiagonal& system, int k, const std::vector<Eigen::Matrix3d>& frames, int m,
+               Eigen::Ref<Eigen::MatrixXd> w);
 
   const Mat6& inverse_diagonal(int i) const { return inverse_diagonal_[i]; }
 
@@ -60,9 +67,9 @@ class ContactSpaceCompliance {
     double weight;
   };
   template <int K>
-  void ComputeK(const std::vector<Eigen::Matrix3d>& frames, int m, Eigen::Ref<Eigen::MatrixXd> w);
+  void ComputeK(const BlockTridiagonal& system, const std::vector<Eigen::Matrix3d>& frames, int m,
+                Eigen::Ref<Eigen::MatrixXd> w);
 
-  const BlockTridiagonal* system_ = nullptr;
   std::vector<Mat6> inverse_diagonal_;  // C_jj
   std::vector<Entry> entries_;
   std::vector<int> slot_of_contact_;    // row block of a contact in carried_, -1: not yet reached

@@ -66,7 +66,7 @@ void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
       if (!coil.held[nodes[i].node]) d.compliance.AddEntry(a, nodes[i].node, nodes[i].weight);
     }
   }
-  d.compliance.Compute(k, d.contact_frames, m, w);
+  d.compliance.Compute(d.system, k, d.contact_frames, m, w);
 }
 
 // Applies the correction dq = C H^T f (one solve with the step's factorised

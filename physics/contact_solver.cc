@@ -56,7 +56,7 @@ bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, V3* r) {
   const double scale = std::max(b.tail<2>().norm() + mu * std::abs(b[0]) * a.norm() / std::max(a(0, 0), 1e-300), 1e-300);
   const double tiny = 1e-14 * scale;
 
-  // Newton with a central-difference derivative.
+  // Newton, the derivative in closed form (Sample::slope).
   double phi = phi0;
   for (int it = 0; it < 12; ++it) {
     const Sample e = evaluate(phi);

@@ -102,6 +102,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
                      true);
   }
   d.compliance.Resize(n, cap);
+  d.compliance_current = false;
   d.contact_frames.assign(cap, Mat3::Identity());
   d.contact_w.setZero(3 * cap, 3 * cap);
   d.contact_q.setZero(3 * cap);

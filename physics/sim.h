@@ -84,9 +84,9 @@ struct ContactStepStats {
 struct StepTimings {
   double free_motion_s = 0.0;  // s, assembly, factorisation, solve, line search
   double detection_s = 0.0;    // s, the main collision detection
-  double compliance_s = 0.0;   // s, X = C H^T and W = H X (+ wall), main response
+  double compliance_s = 0.0;   // s, W = H C H^T from the factors (+ wall), main response
   double solve_s = 0.0;        // s, Gauss-Seidel, main response
-  double correction_s = 0.0;   // s, applying X f and the wall indentation, main response
+  double correction_s = 0.0;   // s, applying C H^T f and the wall indentation, main response
   double passes_s = 0.0;       // s, the projection passes (detection and response)
 };
 

@@ -98,7 +98,7 @@ void BM_ContactCompliance(benchmark::State& state) {
       compliance.AddEntry(c, f.element[c], 1.0 - f.xi[c]);
       compliance.AddEntry(c, f.element[c] + 1, f.xi[c]);
     }
-    compliance.Compute(3, f.frames, f.m, w);
+    compliance.Compute(f.a, 3, f.frames, f.m, w);
     benchmark::DoNotOptimize(w.data());
   }
 }

@@ -122,7 +122,7 @@ void CheckAgainstDense(int k, unsigned seed) {
   }
   const Eigen::MatrixXd expected = h * inverse * h.transpose();
   Eigen::MatrixXd w = Eigen::MatrixXd::Constant(k * m, k * m, 99.0);  // overwritten
-  compliance.Compute(k, frames, m, w);
+  compliance.Compute(a, k, frames, m, w);
   EXPECT_LT((w - expected).norm(), 1e-12 * expected.norm());
   EXPECT_LT((w - w.transpose()).norm(), 1e-12 * expected.norm());
 }
@@ -135,6 +135,81 @@ TEST(ContactSpaceCompliance, NormalsMatchTheDenseInverse) {
   for (unsigned seed = 1; seed <= 5; ++seed) CheckAgainstDense(1, seed);
 }
 
+// As the step uses it: one object for the main solve (k = 3) and then the
+// passes (k = 1, other contacts), W a corner of storage sized for more
+// contacts; the coil's proximal nodes held (a run ending at the last node);
+// a contact at node 0, one whose nodes are all held (its row and column
+// zero), one with a node twice (a self-contact of segments e and e + 1).
+TEST(ContactSpaceCompliance, ReusedObjectHeldEndAndEdgeNodes) {
+  std::mt19937 rng(11);
+  const int n = 19;
+  const int first_held = 15;  // nodes 15 .. 18 held
+  Chain c = RandomChain(n, -1, &rng);
+  for (int h = first_held; h < n; ++h) {
+    c.a.diag(h).setIdentity();
+    c.a.upper(h - 1).setZero();
+    if (h + 1 < n) c.a.upper(h).setZero();
+  }
+  c.dense.setZero();
+  for (int i = 0; i < n; ++i) {
+    c.dense.block<6, 6>(6 * i, 6 * i) = c.a.diag(i);
+    if (i + 1 < n) {
+      c.dense.block<6, 6>(6 * i, 6 * i + 6) = c.a.upper(i);
+      c.dense.block<6, 6>(6 * i + 6, 6 * i) = c.a.upper(i).transpose();
+    }
+  }
+  BlockTridiagonal a = c.a;
+  ASSERT_TRUE(a.Factorize());
+  const Eigen::MatrixXd inverse = c.dense.llt().solve(Eigen::MatrixXd::Identity(6 * n, 6 * n));
+  const int cap = 12;
+  ContactSpaceCompliance compliance;
+  compliance.Resize(n, cap);
+  compliance.Update(a);
+  Eigen::MatrixXd storage = Eigen::MatrixXd::Constant(3 * cap, 3 * cap, 7.0);
+  struct Node {
+    int node;
+    double weight;
+  };
+  auto check = [&](int k, const std::vector<std::vector<Node>>& contacts, unsigned seed) {
+    std::mt19937 frame_rng(seed);
+    const int m = static_cast<int>(contacts.size());
+    std::vector<Eigen::Matrix3d> frames(cap, Eigen::Matrix3d::Identity());
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(k * m, 6 * n);
+    compliance.ClearEntries();
+    for (int ci = 0; ci < m; ++ci) {
+      frames[ci] = RandomFrame(&frame_rng);
+      for (const Node& e : contacts[ci]) {
+        if (e.node >= first_held) continue;  // as the response leaves held nodes out
+        compliance.AddEntry(ci, e.node, e.weight);
+        h.block(k * ci, 6 * e.node, k, 3) += e.weight * frames[ci].topRows(k);
+      }
+    }
+    const Eigen::MatrixXd expected = h * inverse * h.transpose();
+    auto w = storage.topLeftCorner(k * m, k * m);
+    compliance.Compute(a, k, frames, m, w);
+    EXPECT_LT((w - expected).norm(), 1e-12 * expected.norm()) << "k = " << k;
+    return Eigen::MatrixXd(w);
+  };
+  const std::vector<std::vector<Node>> main = {
+      {{0, 0.7}, {1, 0.3}},                          // at node 0
+      {{16, 0.5}, {17, 0.5}},                        // all held
+      {{6, 0.4}, {7, 0.6}, {7, -0.2}, {8, -0.8}},    // node 7 twice
+      {{14, 0.9}, {15, 0.1}},                        // next to the held run
+      {{3, 0.5}, {4, 0.5}, {11, -0.25}, {12, -0.75}},
+      {{9, 1.0}, {10, 0.0}},
+  };
+  const Eigen::MatrixXd w3 = check(3, main, 5);
+  EXPECT_EQ(w3.block(3, 0, 3, w3.cols()).norm(), 0.0);  // the held contact's rows and columns
+  EXPECT_EQ(w3.block(0, 3, w3.rows(), 3).norm(), 0.0);
+  const std::vector<std::vector<Node>> pass = {
+      {{12, 0.2}, {13, 0.8}},
+      {{2, 0.5}, {3, 0.5}},
+      {{13, 0.6}, {14, 0.4}, {0, -0.5}, {1, -0.5}},
+  };
+  check(1, pass, 6);
+  check(3, main, 5);  // and back: nothing left over from the passes
+}
+
 TEST(ContactSpaceCompliance, NoEntriesGiveZero) {
   std::mt19937 rng(1);
   const Chain c = RandomChain(5, -1, &rng);
@@ -145,7 +220,7 @@ TEST(ContactSpaceCompliance, NoEntriesGiveZero) {
   compliance.Update(a);
   std::vector<Eigen::Matrix3d> frames(2, Eigen::Matrix3d::Identity());
   Eigen::MatrixXd w = Eigen::MatrixXd::Constant(6, 6, 1.0);
-  compliance.Compute(3, frames, 2, w);
+  compliance.Compute(a, 3, frames, 2, w);
   EXPECT_EQ(w.norm(), 0.0);
 }
 

@@ -5,6 +5,7 @@
 // must be among the candidates. Also the wall's indentation field
 // (physics/contact_response.h) against the Boussinesq kernel of eq. 5.
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -18,6 +19,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <gtest/gtest.h>
 
+#include "physics/collision.h"
 #include "physics/contact_response.h"
 #include "physics/geometry.h"
 #include "physics/sim.h"
@@ -138,6 +140,93 @@ TEST(WallGrid, CandidatesHoldEveryTriangleWithinReach) {
   EXPECT_GT(with_candidates, 100);  // the test reaches the wall often
   // The broad phase is tight: at most a few times the triangles truly within reach.
   EXPECT_LT(static_cast<double>(candidates_total), 4.0 * static_cast<double>(within_total) + 1.0);
+}
+
+// NearestWall measures only the candidates whose bounding sphere comes
+// nearer than the nearest so far: it must still find the nearest of all
+// (brute force over the same candidates).
+TEST(NearestWall, SpherePruningFindsTheNearestCandidate) {
+  const WallMesh mesh = BumpySphere(3e-3, 4, 0.02, 7);
+  std::string error;
+  const auto wall = WallModel::Build(mesh, WallCompliance{}, &error);
+  ASSERT_TRUE(wall) << error;
+  WallQuery query;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double radius = 0.127e-3;
+  int checked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Vec3 dir(unit(rng), unit(rng), unit(rng));
+    if (dir.norm() < 1e-3) continue;
+    dir.normalize();
+    const double rad = 2.55e-3 + 0.25e-3 * (0.5 + 0.5 * unit(rng));  // inside, 0.15 to 0.4 mm from the wall
+    Vec3 axis(unit(rng), unit(rng), unit(rng));
+    axis -= axis.dot(dir) * dir;  // across the radius: the whole segment stays inside
+    if (axis.norm() < 1e-3) continue;
+    axis = 0.25e-3 * axis.normalized();
+    const Vec3 p = rad * dir - axis, q = rad * dir + axis;
+    const double reach = 0.6e-3;
+    std::vector<int> candidates;
+    query.CandidateTriangles(*wall, p, q, reach, 1 << 20, &candidates);
+    if (candidates.empty()) continue;
+    double brute = std::numeric_limits<double>::infinity();
+    for (int f : candidates) {
+      const auto& t = mesh.triangles[f];
+      brute = std::min(brute, ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]],
+                                                     mesh.vertices_m[t[2]]).distance);
+    }
+    const WallProximity near = NearestWall(*wall, candidates, p, q, radius, reach);
+    ASSERT_TRUE(near.found);
+    EXPECT_NEAR(near.gap_m + radius, brute, 1e-15) << "trial " << trial;
+    const auto& t = mesh.triangles[near.triangle];
+    EXPECT_EQ(ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]], mesh.vertices_m[t[2]]).distance,
+              brute);  // exact: the same distance function, the nearest triangle (or one tied with it)
+    ++checked;
+  }
+  EXPECT_GT(checked, 250);
+}
+
+// A projection pass after a large correction: segment 0 has been thrown
+// 0.7 mm behind the wall since the start of the step (the five-coil
+// embolization's fifth coil did this). The pass's detection, whose own
+// reach is the alarm distance, must still find it: a segment cannot be
+// deeper than it travelled since the step began, and the query reaches that
+// far (before, it found no triangle and the coil stayed outside).
+TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
+  SimModel model;
+  CoilSpec spec;
+  spec.shape.kind = RestShapeKind::kStraight;
+  spec.shape.length_m = 5e-3;
+  spec.shape.element_count = 10;
+  spec.primary_diameter_m = 0.254e-3;
+  CoilModel coil;
+  std::string error;
+  ASSERT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
+  model.coils.push_back(coil);
+  model.wall = WallModel::Build(BumpySphere(3e-3, 4, 0.0, 1), WallCompliance{}, &error);
+  ASSERT_TRUE(model.wall) << error;
+  SimData data;
+  ASSERT_TRUE(MakeSimData(model, CatheterPose{}, &data, &error)) << error;
+  CoilData& c = data.coils[0];
+  for (auto& h : c.held) h = 0;
+  // The start of the step: a chord well inside the sphere, segment 0 at
+  // 2.7 mm from the centre, 0.3 mm from the wall.
+  for (int i = 0; i <= 10; ++i) c.pose.x_m[i] = Vec3(2.7e-3 - 0.5e-3 * i, 0.0, 0.0);
+  data.last_good = c;
+  const double tolerance = model.contact.projection_tolerance_m;
+  DetectCollisions(model, c.pose, model.contact.alarm_distance_m, &data);
+  EXPECT_TRUE(data.contacts.empty());
+  // The corrected pose: segment 0 moved out by 1 mm, its axis 0.7 mm behind the wall.
+  c.pose.x_m[0] += Vec3(1e-3, 0.0, 0.0);
+  c.pose.x_m[1] += Vec3(1e-3, 0.0, 0.0);
+  DetectCollisions(model, c.pose, tolerance, &data, CandidateMode::kReuse);
+  double deepest = 0.0;
+  for (const Contact& k : data.contacts) {
+    if (k.kind == ContactKind::kWall) deepest = std::min(deepest, k.gap_m);
+  }
+  EXPECT_LT(deepest, -0.5e-3);  // the surface 0.7 mm + d/2 behind (the deepest sample of the axis)
+  const PenetrationSurvey survey = SurveyPenetration(model, &data);
+  EXPECT_NEAR(-deepest, survey.max_wall_penetration_m, 0.1e-3);
 }
 
 TEST(WallGrid, CountCapAndFarSegments) {
