@@ -165,8 +165,26 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   1.94 -> 0.49 ms mean, no step at the cap, CESR 33.9 % against 34.5 % (at 1e-4; 32.5 % at 3e-4:
   the spread of round-off-level changes), overlaps <= 1.0 um either way. Symmetric sweeps
   (alternating direction) and over-relaxation (1.3, 1.6) were tried and made it slower (measured).
+- **A segment thrown through the wall.** In the first run of this edition the embolization's fifth
+  coil, jammed among the detached coils, had 41 steps that passed their own check (overlap after the
+  passes <= 2.5 um) while the survey found the coil up to 1.24 mm behind the wall: a main correction
+  had thrown a segment 0.76 mm through it, and the passes' wall query, reaching the alarm distance,
+  found no triangle near it (or one, but not the depth of the axis). A segment cannot be deeper than
+  it travelled since the step began (from a pose inside the lumen): where the query finds nothing or
+  the axis behind the wall, a second, uncapped query reaches that far
+  (`DetectCollisions.APassFindsASegmentThrownFarBehindTheWall`). Enlarging every query instead made
+  candidate lists hit their cap at h = 10 ms and miss a 42 um overlap (measured), so it is only the
+  fallback. With it the fifth coil no longer jams (3213 jammed steps before, 5 after) and the whole
+  embolization runs through.
 - Tried and not kept: taking into the projection passes every contact within 5 or 20 um (not only
-  1 um) cut the passes per step from 3.7 to 2.6 at 52 mm but not their time.
+  1 um) cut the passes per step from 3.7 to 2.6 at 52 mm but not their time. Tracing the passes
+  showed that after the main solve the worst overlap is usually at the coil's tip (about 120 um):
+  the free motion swings the tip 0.2-0.5 mm away from the wall, beyond the alarm distance, so it is
+  no contact of the main (frictional) solve, and the correction of the rest of the coil swings it
+  back in; the frictionless passes then hold it. Taking also every contact whose gap at the start of
+  the step is within the alarm distance cut the passes from 1.9 to 0.8 per step over the sphere-3d
+  deployment but doubled the contacts (median 65 -> 129, max 348): step median 3.1 -> 4.9 ms, p99
+  7.8 -> 35 ms (the two runs side by side). So the passes, without friction, still hold the tip.
 
 What is left: the median step (about 60 contacts) is now spent mostly in collision detection, the
 main one and the projection passes' (about 60 % of the samples: exact segment-triangle distances,

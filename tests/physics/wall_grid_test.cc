@@ -187,11 +187,12 @@ TEST(NearestWall, SpherePruningFindsTheNearestCandidate) {
 }
 
 // A projection pass after a large correction: segment 0 has been thrown
-// 0.7 mm behind the wall since the start of the step (the five-coil
+// 0.2 to 0.7 mm behind the wall since the start of the step (the five-coil
 // embolization's fifth coil did this). The pass's detection, whose own
-// reach is the alarm distance, must still find it: a segment cannot be
-// deeper than it travelled since the step began, and the query reaches that
-// far (before, it found no triangle and the coil stayed outside).
+// reach is the alarm distance, must still measure its depth: a segment
+// cannot be deeper than it travelled since the step began, and a second
+// query reaches that far (before, it found no triangle, or one without the
+// depth of the axis, and the coil stayed outside).
 TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
   SimModel model;
   CoilSpec spec;
