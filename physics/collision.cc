@@ -310,7 +310,6 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       const int slots = model.contact.max_triangles_per_segment;
       int* recorded = d.wall_candidates.data() + static_cast<size_t>(k) * slots;
       WallProximity near;
-      double used_reach = 0.0;  // m, how far the candidates examined reach
       const double shift = std::max((p0 - d.wall_candidate_x_m[k]).norm(), (q0 - d.wall_candidate_x_m[k + 1]).norm());
       const double kept_reach = d.wall_candidate_reach_m[k] - shift;
       if (mode == CandidateMode::kReuse && d.wall_candidate_reach_m[k] > 0.0 && d.wall_candidate_count[k] < slots &&
@@ -318,47 +317,38 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
         d.candidate_triangles.assign(recorded, recorded + d.wall_candidate_count[k]);
         near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, kept_reach);
         d.wall_clearance_m[k] = near.found ? std::min(near.gap_m, kept_reach - radius) : kept_reach - radius;
-        used_reach = kept_reach;
       } else {
         // A segment pressed into the compliant wall has its axis up to the
         // wall's indentation beyond the undeformed wall: the candidates must
         // reach that deep for its deepest point to be measured.
         const double sunk = WallIndentationBound(model, d, p0, q0);
-        const double reach = radius + alarm + moved + sunk;
+        // In a pass (the reference is the current pose, nothing moved since),
+        // as far as the segment travelled since the step began, from a pose
+        // inside the lumen: it cannot be deeper behind the wall than that (a
+        // large correction threw a segment 0.76 mm through the wall in the
+        // five-coil embolization). Such a query is not capped (a capped list
+        // misses triangles) and not recorded.
+        double travel = moved;
+        if (step_start != nullptr) {
+          travel = std::max({travel, (pose.x_m[k] - step_start->x_m[k]).norm(),
+                             (pose.x_m[k + 1] - step_start->x_m[k + 1]).norm()});
+        }
+        const bool deep = travel > moved;
+        const double reach = radius + alarm + travel + sunk;
         d.candidate_triangles.clear();
-        d.wall_query.CandidateTriangles(wall, p0, q0, reach, slots, &d.candidate_triangles);
+        d.wall_query.CandidateTriangles(wall, p0, q0, reach, deep ? std::numeric_limits<int>::max() : slots,
+                                        &d.candidate_triangles);
         near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, reach);
         // A capped candidate list may miss nearer triangles: no bound then.
-        d.wall_clearance_m[k] = static_cast<int>(d.candidate_triangles.size()) >= slots
+        d.wall_clearance_m[k] = !deep && static_cast<int>(d.candidate_triangles.size()) >= slots
                                     ? -std::numeric_limits<double>::infinity()
                                     : (near.found ? std::min(near.gap_m, reach - radius) : reach - radius);
-        if (mode == CandidateMode::kRecord) {
+        if (mode == CandidateMode::kRecord && !deep) {
           d.wall_candidate_count[k] = static_cast<int>(d.candidate_triangles.size());
           std::copy(d.candidate_triangles.begin(), d.candidate_triangles.end(), recorded);
           d.wall_candidate_reach_m[k] = reach;
           d.wall_candidate_x_m[k] = p0;
           d.wall_candidate_x_m[k + 1] = q0;
-        }
-        used_reach = reach;
-      }
-      // No triangle within reach, or the axis behind the wall (whose deepest
-      // samples the candidates may not reach): the segment is clear of the
-      // wall, or it was thrown farther behind it than the candidates reach
-      // (a pass after a large correction; seen in the five-coil
-      // embolization, 0.76 mm). It cannot be deeper than it travelled since
-      // the step began, from a pose inside the lumen: every triangle within
-      // that distance is examined (uncapped). The main detection's reach
-      // already covers its travel.
-      if ((!near.found || near.gap_m <= -radius) && step_start != nullptr) {
-        const double travel = std::max((pose.x_m[k] - step_start->x_m[k]).norm(),
-                                       (pose.x_m[k + 1] - step_start->x_m[k + 1]).norm());
-        const double deep_reach = radius + alarm + travel + WallIndentationBound(model, d, p0, q0);
-        if (deep_reach > used_reach) {
-          d.candidate_triangles.clear();
-          d.wall_query.CandidateTriangles(wall, p0, q0, deep_reach, std::numeric_limits<int>::max(),
-                                          &d.candidate_triangles);
-          near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, deep_reach);
-          d.wall_clearance_m[k] = near.found ? std::min(near.gap_m, deep_reach - radius) : deep_reach - radius;
         }
       }
       d.wall_clearance_x_m[2 * k] = p0;

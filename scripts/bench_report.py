@@ -170,12 +170,13 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   passes <= 2.5 um) while the survey found the coil up to 1.24 mm behind the wall: a main correction
   had thrown a segment 0.76 mm through it, and the passes' wall query, reaching the alarm distance,
   found no triangle near it (or one, but not the depth of the axis). A segment cannot be deeper than
-  it travelled since the step began (from a pose inside the lumen): where the query finds nothing or
-  the axis behind the wall, a second, uncapped query reaches that far
-  (`DetectCollisions.APassFindsASegmentThrownFarBehindTheWall`). Enlarging every query instead made
-  candidate lists hit their cap at h = 10 ms and miss a 42 um overlap (measured), so it is only the
-  fallback. With it the fifth coil no longer jams (3213 jammed steps before, 5 after) and the whole
-  embolization runs through.
+  it travelled since the step began (from a pose inside the lumen): a pass's query now reaches that
+  far, uncapped (`DetectCollisions.APassFindsASegmentThrownFarBehindTheWall`). Two variants were
+  measured and not kept: the same reach with the list capped at 256 triangles (at h = 10 ms lists hit
+  the cap and a 42 um overlap was missed), and the deep query only where the first one found nothing
+  or the axis behind the wall (the third coil then jammed for good at 28 mm, after a step that passed
+  its check with the tip 88 um into the wall: a miss not located). With the uncapped reach the whole
+  embolization runs through (table above).
 - Tried and not kept: taking into the projection passes every contact within 5 or 20 um (not only
   1 um) cut the passes per step from 3.7 to 2.6 at 52 mm but not their time. Tracing the passes
   showed that after the main solve the worst overlap is usually at the coil's tip (about 120 um):

@@ -190,7 +190,7 @@ TEST(NearestWall, SpherePruningFindsTheNearestCandidate) {
 // 0.2 to 0.7 mm behind the wall since the start of the step (the five-coil
 // embolization's fifth coil did this). The pass's detection, whose own
 // reach is the alarm distance, must still measure its depth: a segment
-// cannot be deeper than it travelled since the step began, and a second
+// cannot be deeper than it travelled since the step began, and the pass's
 // query reaches that far (before, it found no triangle, or one without the
 // depth of the axis, and the coil stayed outside).
 TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
