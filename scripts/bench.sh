@@ -8,6 +8,8 @@ set -euo pipefail
 build="${1:-build}"
 out="$build/bench"
 mkdir -p "$out"
+# A provenance note (figures measured apart from this run) holds only for the run it was written for.
+[ "${COILSIM_BENCH_KEEP:-0}" = 1 ] || rm -f "$out/provenance.md"
 echo "bench: coil mechanics (free motion, block solve)"
 "$build/bin/coilsim_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out="$out/physics.json" --benchmark_out_format=json

@@ -175,8 +175,10 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   measured and not kept: the same reach with the list capped at 256 triangles (at h = 10 ms lists hit
   the cap and a 42 um overlap was missed), and the deep query only where the first one found nothing
   or the axis behind the wall (the third coil then jammed for good at 28 mm, after a step that passed
-  its check with the tip 88 um into the wall: a miss not located). With the uncapped reach the whole
-  embolization runs through (table above).
+  its check with the tip 88 um into the wall: a miss not located). With the uncapped reach four coils
+  go in full and the fifth jams after 54 mm; the capped variant had taken all five through (see the
+  provenance above). In the final run the survey still found 21 um once in the second coil where the
+  step's check saw <= 1 um: not located either.
 - Tried and not kept: taking into the projection passes every contact within 5 or 20 um (not only
   1 um) cut the passes per step from 3.7 to 2.6 at 52 mm but not their time. Tracing the passes
   showed that after the main solve the worst overlap is usually at the coil's tip (about 120 um):
@@ -213,6 +215,14 @@ def main():
     except OSError:
         pass
     add("")
+    # A note on where the figures of this edition come from, when some were
+    # measured apart from the make bench run (BUILD/bench/provenance.md).
+    try:
+        with open(os.path.join(bench, "provenance.md")) as f:
+            add(f.read().strip())
+            add("")
+    except OSError:
+        pass
     add("Every figure is one run on a shared 2-core machine: medians are the robust figure, maxima are "
         "scheduler noise as much as work. The paper reports about 30 ms per step at the start of a "
         "deployment with 200 beams, slowing as contacts grow.")
