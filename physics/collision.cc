@@ -169,9 +169,12 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
   // lower bound of their distance: skipping the rest changes nothing but the
   // choice among exact ties, triangles sharing the nearest edge or vertex).
   // The squared distances of the spheres' centres, kept for the second loop
-  // (storage grows to the longest candidate list, then is reused).
+  // (sized once for every triangle of the wall, then reused: no allocation
+  // in later steps).
   thread_local std::vector<double> center_d2;
-  if (center_d2.size() < candidates.size()) center_d2.resize(candidates.size());
+  if (center_d2.size() < candidates.size()) {
+    center_d2.resize(std::max(candidates.size(), wall.mesh().triangles.size()));
+  }
   size_t first = candidates.size();
   double first_bound = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < candidates.size(); ++i) {

@@ -58,8 +58,6 @@ class ContactSpaceCompliance {
   void Compute(const BlockTridiagonal& system, int k, const std::vector<Eigen::Matrix3d>& frames, int m,
                Eigen::Ref<Eigen::MatrixXd> w);
 
-  const Mat6& inverse_diagonal(int i) const { return inverse_diagonal_[i]; }
-
  private:
   struct Entry {
     int node;

@@ -46,6 +46,14 @@ double WallKernel(const WallCompliance& wall, const Vec3& a, const Vec3& b) {
   return std::exp(-0.5 * (a - b).squaredNorm() / (s * s)) / (M_PI * s * wall.elasticity_pa);
 }
 
+void CountKinds(const std::vector<Contact>& contacts, ContactStepStats* stats) {
+  for (const Contact& c : contacts) {
+    if (c.kind == ContactKind::kWall) ++stats->wall;
+    if (c.kind == ContactKind::kSelf) ++stats->self;
+    if (c.kind == ContactKind::kObstacle) ++stats->obstacle;
+  }
+}
+
 // The step's compliance in contact space, W_coil = H C H^T (k = 3: frame
 // rows [n t s]; k = 1: normals), for d.contacts; held nodes have none.
 void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
@@ -212,11 +220,7 @@ void ContactResponse(const SimModel& model, SimData* data) {
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
   Stopwatch clock;
-  for (const Contact& c : d.contacts) {
-    if (c.kind == ContactKind::kWall) ++stats.wall;
-    if (c.kind == ContactKind::kSelf) ++stats.self;
-    if (c.kind == ContactKind::kObstacle) ++stats.obstacle;
-  }
+  CountKinds(d.contacts, &stats);
 
   // W = H C H^T (+ wall), q, mu.
   auto w = d.contact_w.topLeftCorner(3 * m, 3 * m);
@@ -303,11 +307,7 @@ double ProjectionPass(const SimModel& model, SimData* data, double max_displacem
   stats = ContactStepStats{};
   stats.count = static_cast<int>(d.contacts.size());
   if (d.contacts.empty()) return 0.0;
-  for (const Contact& c : d.contacts) {
-    if (c.kind == ContactKind::kWall) ++stats.wall;
-    if (c.kind == ContactKind::kSelf) ++stats.self;
-    if (c.kind == ContactKind::kObstacle) ++stats.obstacle;
-  }
+  CountKinds(d.contacts, &stats);
   return NormalResponse(model, data, max_displacement_m);
 }
 

@@ -198,9 +198,10 @@ ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, con
   u += q;
   ContactSolverStats stats;
   // The diagonal blocks' factors, once per solve (the sweeps reuse them);
-  // the storage grows to the largest problem seen, then is reused.
+  // sized on first use for more contacts than a case holds (max_contacts is
+  // 600 to 800), so that later solves do not allocate.
   thread_local std::vector<Eigen::PartialPivLU<M3>> factors;
-  if (factors.size() < static_cast<size_t>(m)) factors.resize(m);
+  if (factors.size() < static_cast<size_t>(m)) factors.resize(std::max<size_t>(m, 1024));
   for (Eigen::Index c = 0; c < m; ++c) factors[c].compute(M3(w.block<3, 3>(3 * c, 3 * c)));
   stats.residual = NaturalMapResidual(q, mu, r, u);
   while (stats.residual > params.tolerance && stats.iterations < params.max_iterations) {

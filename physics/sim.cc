@@ -85,7 +85,9 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.contacts.clear();
   d.contacts.reserve(cap);
   d.candidate_triangles.clear();
-  d.candidate_triangles.reserve(4 * model.contact.max_triangles_per_segment + 16);
+  // A projection pass's wall query is uncapped (collision.cc): room for every triangle.
+  d.candidate_triangles.reserve(std::max<size_t>(4 * model.contact.max_triangles_per_segment + 16,
+                                                 model.wall ? model.wall->mesh().triangles.size() : 0));
   d.pairs.clear();
   d.pairs.reserve(16 * n + 64);
   d.obstacle_segments.clear();

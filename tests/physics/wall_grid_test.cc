@@ -92,11 +92,18 @@ std::set<int> FclTriangles(fcl::CollisionObjectd* wall, const Vec3& p, const Vec
   return out;
 }
 
+// The wall model of `mesh` with the default compliance (a failure names why it is unusable).
+std::shared_ptr<const WallModel> BuildWall(const WallMesh& mesh) {
+  std::string error;
+  auto wall = WallModel::Build(mesh, WallCompliance{}, &error);
+  EXPECT_TRUE(wall) << error;
+  return wall;
+}
+
 TEST(WallGrid, CandidatesHoldEveryTriangleWithinReach) {
   const WallMesh mesh = BumpySphere(3e-3, 4, 0.02, 7);  // 5120 triangles, edges about 0.24 mm
-  std::string error;
-  const auto wall = WallModel::Build(mesh, WallCompliance{}, &error);
-  ASSERT_TRUE(wall) << error;
+  const auto wall = BuildWall(mesh);
+  ASSERT_TRUE(wall);
   EXPECT_GT(wall->grid().cell_count(), 1000);
   WallQuery query;
   const auto fcl_wall = FclWall(mesh);
@@ -147,9 +154,8 @@ TEST(WallGrid, CandidatesHoldEveryTriangleWithinReach) {
 // (brute force over the same candidates).
 TEST(NearestWall, SpherePruningFindsTheNearestCandidate) {
   const WallMesh mesh = BumpySphere(3e-3, 4, 0.02, 7);
-  std::string error;
-  const auto wall = WallModel::Build(mesh, WallCompliance{}, &error);
-  ASSERT_TRUE(wall) << error;
+  const auto wall = BuildWall(mesh);
+  ASSERT_TRUE(wall);
   WallQuery query;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -232,9 +238,8 @@ TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
 
 TEST(WallGrid, CountCapAndFarSegments) {
   const WallMesh mesh = BumpySphere(3e-3, 3, 0.0, 1);
-  std::string error;
-  const auto wall = WallModel::Build(mesh, WallCompliance{}, &error);
-  ASSERT_TRUE(wall) << error;
+  const auto wall = BuildWall(mesh);
+  ASSERT_TRUE(wall);
   WallQuery query;
   std::vector<int> out;
   // Far outside the mesh's box, and at the centre of the sphere: nothing.
