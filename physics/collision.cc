@@ -86,6 +86,19 @@ Vec3 PointOn(const CoilPose& pose, int element, double xi) {
   return (1.0 - xi) * pose.x_m[element] + xi * pose.x_m[element + 1];
 }
 
+WallCandidates Candidates(const int* triangles, const double* bounds_m, int count, double slack_m) {
+  WallCandidates c;
+  c.triangle = triangles;
+  c.bound_m = bounds_m;
+  c.count = count;
+  c.slack_m = slack_m;
+  return c;
+}
+
+WallCandidates Candidates(const std::vector<int>& triangles, const std::vector<double>& bounds_m) {
+  return Candidates(triangles.data(), bounds_m.data(), static_cast<int>(triangles.size()), 0.0);
+}
+
 }  // namespace
 
 void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs) {
@@ -101,18 +114,22 @@ void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs
 
 namespace {
 
-// Signed distance (m, > 0 inside the lumen) of point x to the wall over the
-// candidate triangles, with the outward direction from its nearest wall point.
-double SignedWallDistance(const WallModel& wall, const std::vector<int>& candidates, const Vec3& x, Vec3* towards_lumen) {
+// Signed distance (m, > 0 inside the lumen) of point x (on the candidates'
+// segment) to the wall over the candidate triangles, with the outward
+// direction from its nearest wall point. A triangle is measured only where
+// its segment bound, its plane and its bounding sphere all come nearer than
+// the nearest so far (each is a lower bound of its distance to x).
+double SignedWallDistance(const WallModel& wall, const WallCandidates& candidates, const Vec3& x, Vec3* towards_lumen) {
   const auto& v = wall.mesh().vertices_m;
   const WallGrid& grid = wall.grid();
   double nearest = std::numeric_limits<double>::infinity();
   Vec3 on_wall = x;
   int triangle = -1;
   TriangleFeature feature = TriangleFeature::kFace;
-  for (int f : candidates) {
-    // A triangle whose bounding sphere is no nearer than the nearest so far
-    // cannot be nearer (exact: the bound never exceeds the distance).
+  for (int i = 0; i < candidates.count; ++i) {
+    if (candidates.bound_m[i] - candidates.slack_m >= nearest) continue;
+    const int f = candidates.triangle[i];
+    if (grid.PlaneDistance(f, x) >= nearest) continue;
     const double limit = nearest + grid.sphere_radius(f);
     if ((x - grid.sphere_center(f)).squaredNorm() >= limit * limit) continue;
     const Eigen::Vector3i& t = wall.mesh().triangles[f];
@@ -155,36 +172,25 @@ constexpr double kMinFreeWeight = 0.05;
 // its nearest one: the signed distance is sampled along the axis.
 constexpr int kDepthSamples = 8;  // intervals along the segment (63 um for a 0.5 mm segment)
 
+// The main detection gathers a segment's wall candidates this much farther
+// than it needs, and takes them again in later steps while the segment has
+// moved less (a Verlet list; the gathering was the largest part of the
+// detection).
+constexpr double kCandidateSkinM = 50e-6;  // m
+
 }  // namespace
 
-WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
+WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidates, const Vec3& p, const Vec3& q,
                           double radius, double reach) {
   WallProximity out;
   double nearest = std::numeric_limits<double>::infinity();
   SegmentTriangleClosest best;
   const auto& v = wall.mesh().vertices_m;
-  const WallGrid& grid = wall.grid();
-  // The candidate whose bounding sphere comes nearest is measured first; the
-  // others only where their sphere comes nearer than the nearest so far (a
-  // lower bound of their distance: skipping the rest changes nothing but the
-  // choice among exact ties, triangles sharing the nearest edge or vertex).
-  // The squared distances of the spheres' centres, kept for the second loop
-  // (sized once for every triangle of the wall, then reused: no allocation
-  // in later steps).
-  thread_local std::vector<double> center_d2;
-  if (center_d2.size() < candidates.size()) {
-    center_d2.resize(std::max(candidates.size(), wall.mesh().triangles.size()));
-  }
-  size_t first = candidates.size();
-  double first_bound = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < candidates.size(); ++i) {
-    const int f = candidates[i];
-    center_d2[i] = SquaredDistanceToSegment(grid.sphere_center(f), p, q);
-    const double bound = std::sqrt(center_d2[i]) - grid.sphere_radius(f);
-    if (bound < first_bound) {
-      first_bound = bound;
-      first = i;
-    }
+  const double* bound = candidates.bound_m;
+  const double slack = candidates.slack_m;
+  int first = -1;
+  for (int i = 0; i < candidates.count; ++i) {
+    if (first < 0 || bound[i] < bound[first]) first = i;
   }
   auto measure = [&](int f) {
     const Eigen::Vector3i& t = wall.mesh().triangles[f];
@@ -194,12 +200,15 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
     best = c;
     out.triangle = f;
   };
-  if (first < candidates.size()) measure(candidates[first]);
-  for (size_t i = 0; i < candidates.size(); ++i) {
-    if (i == first) continue;
-    const int f = candidates[i];
-    const double limit = nearest + grid.sphere_radius(f);
-    if (center_d2[i] >= limit * limit) continue;
+  if (first >= 0) measure(candidates.triangle[first]);
+  const WallGrid& grid = wall.grid();
+  for (int i = 0; i < candidates.count; ++i) {
+    if (i == first || bound[i] - slack >= nearest) continue;
+    const int f = candidates.triangle[i];
+    // A bound taken elsewhere is looser by the slack: the one here first.
+    if (slack > 0.0 && grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest) {
+      continue;
+    }
     measure(f);
   }
   if (out.triangle < 0) return out;
@@ -231,6 +240,17 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
   return out;
 }
 
+WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
+                          double radius, double reach) {
+  const WallGrid& grid = wall.grid();
+  std::vector<double> bounds(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const int f = candidates[i];
+    bounds[i] = grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q));
+  }
+  return NearestWall(wall, Candidates(candidates, bounds), p, q, radius, reach);
+}
+
 double WallGap(const SimModel& model, SimData* data, int element, int max_triangles, double reach_m,
                bool with_indentation) {
   const CoilModel& cm = model.coils[data->active_coil];
@@ -238,14 +258,16 @@ double WallGap(const SimModel& model, SimData* data, int element, int max_triang
   const double radius = 0.5 * cm.spec.primary_diameter_m;
   const WallModel& wall = *model.wall;
   std::vector<int>& candidates = data->candidate_triangles;
+  std::vector<double>& bounds = data->candidate_bounds_m;
   candidates.clear();
+  bounds.clear();
   const Vec3& p = pose.x_m[element];
   const Vec3& q = pose.x_m[element + 1];
   const double reach = reach_m > 0.0 ? reach_m : radius + model.contact.alarm_distance_m;
   data->wall_query.CandidateTriangles(wall, p, q, reach,
                                       max_triangles > 0 ? max_triangles : model.contact.max_triangles_per_segment,
-                                      &candidates);
-  const WallProximity near = NearestWall(wall, candidates, p, q, radius, reach);
+                                      &candidates, &bounds);
+  const WallProximity near = NearestWall(wall, Candidates(candidates, bounds), p, q, radius, reach);
   if (!near.found) return std::numeric_limits<double>::infinity();
   if (!with_indentation) return near.gap_m;
   return near.gap_m + WallIndentation(model, *data, (1.0 - near.xi) * p + near.xi * q, near.normal);
@@ -309,22 +331,34 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       // Clear of the wall by more than it moved since last measured: no contact.
       const double since = std::max((p0 - d.wall_clearance_x_m[2 * k]).norm(), (q0 - d.wall_clearance_x_m[2 * k + 1]).norm());
       if (d.wall_clearance_m[k] - since - moved > max_gap_m) continue;
-      d.candidate_triangles.clear();
       const int slots = model.contact.max_triangles_per_segment;
       int* recorded = d.wall_candidates.data() + static_cast<size_t>(k) * slots;
+      double* recorded_bounds = d.wall_candidate_bound_m.data() + static_cast<size_t>(k) * slots;
       WallProximity near;
-      const double shift = std::max((p0 - d.wall_candidate_x_m[k]).norm(), (q0 - d.wall_candidate_x_m[k + 1]).norm());
+      const double shift = std::max((p0 - d.wall_candidate_x_m[2 * k]).norm(), (q0 - d.wall_candidate_x_m[2 * k + 1]).norm());
       const double kept_reach = d.wall_candidate_reach_m[k] - shift;
-      if (mode == CandidateMode::kReuse && d.wall_candidate_reach_m[k] > 0.0 && d.wall_candidate_count[k] < slots &&
-          kept_reach >= radius + std::max(max_gap_m, 0.0)) {
-        d.candidate_triangles.assign(recorded, recorded + d.wall_candidate_count[k]);
-        near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, kept_reach);
+      // A segment pressed into the compliant wall has its axis up to the
+      // wall's indentation beyond the undeformed wall: the candidates must
+      // reach that deep for its deepest point to be measured.
+      double sunk = -1.0;  // m, not yet computed
+      bool reuse = false;
+      if (d.wall_candidate_reach_m[k] > 0.0 && d.wall_candidate_count[k] < slots) {
+        if (mode == CandidateMode::kReuse) {
+          reuse = kept_reach >= radius + std::max(max_gap_m, 0.0);
+        } else {
+          // The main detection needs every triangle that a contact within
+          // the alarm distance after the free motion could be with.
+          sunk = WallIndentationBound(model, d, p0, q0);
+          reuse = kept_reach >= radius + alarm + moved + sunk;
+        }
+      }
+      if (reuse) {
+        // Their bounds were taken where they were gathered: less the shift.
+        near = NearestWall(wall, Candidates(recorded, recorded_bounds, d.wall_candidate_count[k], shift), p0, q0,
+                           radius, kept_reach);
         d.wall_clearance_m[k] = near.found ? std::min(near.gap_m, kept_reach - radius) : kept_reach - radius;
       } else {
-        // A segment pressed into the compliant wall has its axis up to the
-        // wall's indentation beyond the undeformed wall: the candidates must
-        // reach that deep for its deepest point to be measured.
-        const double sunk = WallIndentationBound(model, d, p0, q0);
+        if (sunk < 0.0) sunk = WallIndentationBound(model, d, p0, q0);
         // In a pass (the reference is the current pose, nothing moved since),
         // as far as the segment travelled since the step began, from a pose
         // inside the lumen: it cannot be deeper behind the wall than that (a
@@ -337,21 +371,26 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
                              (pose.x_m[k + 1] - step_start->x_m[k + 1]).norm()});
         }
         const bool deep = travel > moved;
-        const double reach = radius + alarm + travel + sunk;
+        // A recorded list reaches kCandidateSkinM farther, so that the next
+        // steps can take it while the segment moved less than that.
+        const bool record = mode == CandidateMode::kRecord && !deep;
+        const double reach = radius + alarm + travel + sunk + (record ? kCandidateSkinM : 0.0);
         d.candidate_triangles.clear();
+        d.candidate_bounds_m.clear();
         d.wall_query.CandidateTriangles(wall, p0, q0, reach, deep ? std::numeric_limits<int>::max() : slots,
-                                        &d.candidate_triangles);
-        near = NearestWall(wall, d.candidate_triangles, p0, q0, radius, reach);
+                                        &d.candidate_triangles, &d.candidate_bounds_m);
+        near = NearestWall(wall, Candidates(d.candidate_triangles, d.candidate_bounds_m), p0, q0, radius, reach);
         // A capped candidate list may miss nearer triangles: no bound then.
         d.wall_clearance_m[k] = !deep && static_cast<int>(d.candidate_triangles.size()) >= slots
                                     ? -std::numeric_limits<double>::infinity()
                                     : (near.found ? std::min(near.gap_m, reach - radius) : reach - radius);
-        if (mode == CandidateMode::kRecord && !deep) {
+        if (record) {
           d.wall_candidate_count[k] = static_cast<int>(d.candidate_triangles.size());
           std::copy(d.candidate_triangles.begin(), d.candidate_triangles.end(), recorded);
+          std::copy(d.candidate_bounds_m.begin(), d.candidate_bounds_m.end(), recorded_bounds);
           d.wall_candidate_reach_m[k] = reach;
-          d.wall_candidate_x_m[k] = p0;
-          d.wall_candidate_x_m[k + 1] = q0;
+          d.wall_candidate_x_m[2 * k] = p0;
+          d.wall_candidate_x_m[2 * k + 1] = q0;
         }
       }
       d.wall_clearance_x_m[2 * k] = p0;

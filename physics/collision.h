@@ -60,9 +60,25 @@ struct WallProximity {
   int triangle = -1;   // the nearest triangle
   Vec3 normal = Vec3::UnitZ();  // 1, unit, towards the lumen at the segment's point
 };
+// The candidate triangles of a segment with a lower bound of each one's
+// distance to it (WallGrid::LowerBound), possibly taken where the segment
+// was before: `slack_m` is how far its ends have moved since (every point of
+// it moved no farther, so bound - slack still bounds the distance).
+struct WallCandidates {
+  const int* triangle = nullptr;
+  const double* bound_m = nullptr;  // m, per candidate
+  int count = 0;
+  double slack_m = 0.0;             // m
+};
 // `reach_m`: the candidates are all the triangles within this distance of
 // the segment (samples of the axis farther than it from every candidate are
-// not trusted).
+// not trusted). The candidate with the smallest bound is measured first, the
+// others only where their bound is below the nearest distance so far: exact
+// up to the choice among tied triangles (those sharing the nearest edge or
+// vertex).
+WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidates, const Vec3& p, const Vec3& q,
+                          double radius_m, double reach_m);
+// The same over a plain list (the bounds computed here; allocates: for checks and tests).
 WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
                           double radius_m, double reach_m);
 
@@ -71,11 +87,15 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
 // pass; the current pose itself for a projection pass).
 // Contacts whose free gap exceeds `max_gap_m` are not kept (the alarm
 // distance for the main pass; the overlap tolerance for a projection pass).
-// kRecord keeps each segment's wall candidates (data->wall_candidates);
-// kReuse takes them instead of a new query wherever they are still complete:
-// the segment moved by D since they were gathered within reach R, so every
-// triangle within R - D of it is among them, and R - D covers d/2 + max_gap_m
+// Each segment's wall candidates (data->wall_candidates) are taken again
+// wherever they are still complete: the segment moved by D since they were
+// gathered within reach R, so every triangle within R - D of it is among them
 // (a candidate list that hit max_triangles_per_segment is never reused).
+// kRecord (the main detection) takes them while R - D covers d/2 + the alarm
+// distance + the free displacement + the wall's indentation, and otherwise
+// gathers them anew, a little farther than needed, and keeps them; kReuse
+// (a projection pass) takes them while R - D covers d/2 + max_gap_m, and
+// keeps nothing it gathers.
 enum class CandidateMode { kRecord, kReuse };
 void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data,
                       CandidateMode mode = CandidateMode::kRecord);

@@ -88,6 +88,8 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   // A projection pass's wall query is uncapped (collision.cc): room for every triangle.
   d.candidate_triangles.reserve(std::max<size_t>(4 * model.contact.max_triangles_per_segment + 16,
                                                  model.wall ? model.wall->mesh().triangles.size() : 0));
+  d.candidate_bounds_m.clear();
+  d.candidate_bounds_m.reserve(d.candidate_triangles.capacity());
   d.pairs.clear();
   d.pairs.reserve(16 * n + 64);
   d.obstacle_segments.clear();
@@ -122,9 +124,10 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.previous_wall_load_force_n.reserve(d.wall_load_force_n.capacity());
   d.wall_indentation_max_m = 0.0;
   d.wall_candidates.assign(static_cast<size_t>(cm.element_count) * model.contact.max_triangles_per_segment, -1);
+  d.wall_candidate_bound_m.assign(d.wall_candidates.size(), 0.0);
   d.wall_candidate_count.assign(cm.element_count, 0);
   d.wall_candidate_reach_m.assign(cm.element_count, 0.0);
-  d.wall_candidate_x_m.assign(n, Vec3::Zero());
+  d.wall_candidate_x_m.assign(2 * static_cast<size_t>(cm.element_count), Vec3::Zero());
   d.wall_clearance_m.assign(cm.element_count, -std::numeric_limits<double>::infinity());
   d.wall_clearance_x_m.assign(2 * static_cast<size_t>(cm.element_count), Vec3::Zero());
   d.previous_contacts.clear();

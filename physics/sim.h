@@ -133,6 +133,7 @@ struct SimData {
   std::vector<Contact> contacts;
   int contact_overflow = 0;
   std::vector<int> candidate_triangles;
+  std::vector<double> candidate_bounds_m;  // m, a lower bound of each one's distance (WallGrid::LowerBound)
   std::vector<std::pair<int, int>> pairs;
   std::vector<std::pair<int, int>> obstacle_segments;  // (coil, element) of detached coils
   WallQuery wall_query;
@@ -155,8 +156,11 @@ struct SimData {
   // The main detection's wall candidates, reused by the projection passes
   // while still complete (collision.h): per segment, max_triangles_per_segment
   // slots, how many are used, the reach they were gathered with (m, 0: none
-  // gathered), and the node positions they were gathered at (m).
+  // gathered), and the segment's ends where they were gathered
+  // (wall_candidate_x_m[2k], [2k + 1], m); with each
+  // candidate the lower bound of its distance there (m).
   std::vector<int> wall_candidates;
+  std::vector<double> wall_candidate_bound_m;
   std::vector<int> wall_candidate_count;
   std::vector<double> wall_candidate_reach_m;
   std::vector<Vec3> wall_candidate_x_m;

@@ -90,8 +90,8 @@ WallQuery::WallQuery(WallQuery&&) noexcept = default;
 WallQuery& WallQuery::operator=(WallQuery&&) noexcept = default;
 
 void WallQuery::CandidateTriangles(const WallModel& wall, const Vec3& p, const Vec3& q, double radius_m,
-                                   int max_count, std::vector<int>* out) {
-  wall.grid().Query(p, q, radius_m, max_count, &impl_->stamp, &impl_->stamp_value, out);
+                                   int max_count, std::vector<int>* out, std::vector<double>* bounds_m) {
+  wall.grid().Query(p, q, radius_m, max_count, &impl_->stamp, &impl_->stamp_value, out, bounds_m);
 }
 
 double WindingNumber(const WallMesh& mesh, const Vec3& p) {

@@ -84,9 +84,11 @@ class WallQuery {
   WallQuery& operator=(WallQuery&&) noexcept;
 
   // Indices of the triangles of `wall` that come within `radius_m` of the
-  // segment (p, q), appended to `out`, at most `max_count`.
+  // segment (p, q), appended to `out`, at most `max_count`; `bounds_m`
+  // (optional): a lower bound of each one's distance to the segment
+  // (WallGrid::LowerBound), in the same order.
   void CandidateTriangles(const WallModel& wall, const Vec3& p, const Vec3& q, double radius_m, int max_count,
-                          std::vector<int>* out);
+                          std::vector<int>* out, std::vector<double>* bounds_m = nullptr);
 
  private:
   struct Impl;

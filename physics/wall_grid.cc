@@ -13,11 +13,18 @@ void WallGrid::Build(const WallMesh& mesh) {
   double edge_sum = 0.0;
   sphere_center_m_.resize(nf);
   sphere_radius_m_.resize(nf);
+  plane_normal_.resize(nf);
+  plane_offset_m_.resize(nf);
   for (int f = 0; f < nf; ++f) {
     const Eigen::Vector3i& t = mesh.triangles[f];
     const Vec3 c = (v[t[0]] + v[t[1]] + v[t[2]]) / 3.0;
     sphere_center_m_[f] = c;
     sphere_radius_m_[f] = std::max({(v[t[0]] - c).norm(), (v[t[1]] - c).norm(), (v[t[2]] - c).norm()});
+    // A degenerate triangle gets no plane: its plane bound is 0.
+    const Vec3 n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
+    const double area2 = n.norm();
+    plane_normal_[f] = area2 > 0.0 ? Vec3(n / area2) : Vec3::Zero();
+    plane_offset_m_[f] = plane_normal_[f].dot(c);
     for (int i = 0; i < 3; ++i) {
       lo = lo.cwiseMin(v[t[i]]);
       hi = hi.cwiseMax(v[t[i]]);
@@ -71,7 +78,7 @@ void WallGrid::Build(const WallMesh& mesh) {
 }
 
 void WallGrid::Query(const Vec3& p, const Vec3& q, double reach_m, int max_count, std::vector<uint32_t>* stamp,
-                     uint32_t* stamp_value, std::vector<int>* out) const {
+                     uint32_t* stamp_value, std::vector<int>* out, std::vector<double>* bounds_m) const {
   if (stamp->size() != sphere_center_m_.size()) {
     stamp->assign(sphere_center_m_.size(), 0);
     *stamp_value = 0;
@@ -98,9 +105,11 @@ void WallGrid::Query(const Vec3& p, const Vec3& q, double reach_m, int max_count
           if ((*stamp)[f] == mark) continue;
           (*stamp)[f] = mark;
           const double limit = reach_m + sphere_radius_m_[f];
-          if (SquaredDistanceToSegment(sphere_center_m_[f], p, q) > limit * limit) continue;
+          const double center_d2 = SquaredDistanceToSegment(sphere_center_m_[f], p, q);
+          if (center_d2 > limit * limit) continue;
           if (found >= max_count) return;
           out->push_back(f);
+          if (bounds_m != nullptr) bounds_m->push_back(LowerBound(f, p, q, center_d2));
           ++found;
         }
       }

@@ -31,8 +31,26 @@ class WallGrid {
   // Triangles within `reach_m` of the segment (p, q) (and a few beyond),
   // appended to `out`, at most `max_count`; `stamp` is the caller's scratch
   // (sized to the triangle count on first use, then reused without allocation).
+  // `bounds_m` (optional) receives each one's LowerBound, in the same order.
   void Query(const Vec3& p, const Vec3& q, double reach_m, int max_count, std::vector<uint32_t>* stamp,
-             uint32_t* stamp_value, std::vector<int>* out) const;
+             uint32_t* stamp_value, std::vector<int>* out, std::vector<double>* bounds_m = nullptr) const;
+
+  // A lower bound (m) of the distance from the segment (p, q) to triangle f,
+  // given the squared distance (m^2) from its sphere's centre to the segment:
+  // the larger of the bounding sphere's (centre distance less radius) and the
+  // plane's (the nearer end's distance to the triangle's plane when both ends
+  // lie on one side of it, else 0). Near a smooth wall the plane's is within
+  // a few micrometres of the distance, where the sphere's is a triangle's
+  // size below it.
+  double LowerBound(int f, const Vec3& p, const Vec3& q, double center_squared_distance_m2) const {
+    const double sphere = std::sqrt(center_squared_distance_m2) - sphere_radius_m_[f];
+    const double a = plane_normal_[f].dot(p) - plane_offset_m_[f];
+    const double b = plane_normal_[f].dot(q) - plane_offset_m_[f];
+    const double plane = a * b > 0.0 ? std::min(std::abs(a), std::abs(b)) : 0.0;
+    return std::max(sphere, plane);
+  }
+  // The distance (m) from point x to triangle f's plane (a lower bound of its distance to the triangle).
+  double PlaneDistance(int f, const Vec3& x) const { return std::abs(plane_normal_[f].dot(x) - plane_offset_m_[f]); }
 
   // Triangle f's bounding sphere (m): the centroid and the farthest vertex
   // from it. Its distance to a point or segment less the radius is a lower
@@ -48,6 +66,8 @@ class WallGrid {
   std::vector<int32_t> cell_triangles_;
   std::vector<Vec3> sphere_center_m_;   // m, per triangle: centre of its bounding sphere (the centroid)
   std::vector<double> sphere_radius_m_; // m, farthest vertex from the centroid
+  std::vector<Vec3> plane_normal_;      // 1, per triangle: unit normal of its plane (zero when degenerate)
+  std::vector<double> plane_offset_m_;  // m, normal . (any vertex)
 };
 
 }  // namespace coilsim::physics

@@ -23,6 +23,7 @@
 #include "physics/contact_response.h"
 #include "physics/geometry.h"
 #include "physics/sim.h"
+#include "physics/step.h"
 #include "physics/wall.h"
 
 namespace coilsim::physics {
@@ -190,6 +191,176 @@ TEST(NearestWall, SpherePruningFindsTheNearestCandidate) {
     ++checked;
   }
   EXPECT_GT(checked, 250);
+}
+
+// The plane-and-sphere bound never exceeds the distance it bounds (every
+// triangle against random segments near and across the wall), and for a
+// segment lying along the wall it rules out far more triangles than the
+// sphere's alone (those whose bound is not below the nearest distance: what
+// NearestWall skips).
+TEST(WallGrid, LowerBoundNeverExceedsTheDistance) {
+  const WallMesh mesh = BumpySphere(3e-3, 4, 0.005, 3);  // bumps of up to 15 um
+  const auto wall = BuildWall(mesh);
+  ASSERT_TRUE(wall);
+  const WallGrid& grid = wall->grid();
+  const int nf = static_cast<int>(mesh.triangles.size());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int left_by_both = 0, left_by_sphere = 0, along_trials = 0;
+  std::vector<double> exact(nf), bound(nf), sphere(nf);
+  for (int trial = 0; trial < 60; ++trial) {
+    Vec3 dir(unit(rng), unit(rng), unit(rng));
+    if (dir.norm() < 1e-3) continue;
+    dir.normalize();
+    // Odd trials: any direction, from 0.6 mm inside to 0.2 mm outside. Even
+    // trials: along the wall, 0.15 to 0.35 mm inside it, as a coil lies.
+    const bool along = trial % 2 == 0;
+    const Vec3 mid = (along ? 2.75e-3 + 0.1e-3 * unit(rng) : 2.8e-3 + 0.4e-3 * unit(rng)) * dir;
+    Vec3 half = Vec3(unit(rng), unit(rng), unit(rng));
+    if (along) half -= half.dot(dir) * dir;
+    if (half.norm() < 1e-3) continue;
+    half = 0.25e-3 * half.normalized();
+    const Vec3 p = mid - half, q = mid + half;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < nf; ++f) {
+      const auto& t = mesh.triangles[f];
+      exact[f] = ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]], mesh.vertices_m[t[2]]).distance;
+      const double center_d2 = SquaredDistanceToSegment(grid.sphere_center(f), p, q);
+      bound[f] = grid.LowerBound(f, p, q, center_d2);
+      sphere[f] = std::sqrt(center_d2) - grid.sphere_radius(f);
+      ASSERT_LE(bound[f], exact[f] + 1e-15) << "trial " << trial << " triangle " << f;
+      ASSERT_GE(bound[f], sphere[f]);
+      const Vec3 y = ClosestPointOnTriangle(p, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]], mesh.vertices_m[t[2]]);
+      ASSERT_LE(grid.PlaneDistance(f, p), (p - y).norm() + 1e-15);
+      nearest = std::min(nearest, exact[f]);
+    }
+    if (!along) continue;
+    ++along_trials;
+    for (int f = 0; f < nf; ++f) {
+      left_by_both += bound[f] < nearest;
+      left_by_sphere += sphere[f] < nearest;
+    }
+  }
+  ASSERT_GT(along_trials, 25);
+  EXPECT_LT(3 * left_by_both, left_by_sphere) << left_by_both << " against " << left_by_sphere;
+}
+
+// Bounds taken where the segment was, less how far it moved since (the
+// slack), still find the nearest candidate: segments shifted by up to
+// 60 um after their candidates and bounds were gathered.
+TEST(NearestWall, StaleBoundsLessTheSlackFindTheNearest) {
+  const WallMesh mesh = BumpySphere(3e-3, 4, 0.02, 9);
+  const auto wall = BuildWall(mesh);
+  ASSERT_TRUE(wall);
+  WallQuery query;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double radius = 0.127e-3;
+  int checked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Vec3 dir(unit(rng), unit(rng), unit(rng));
+    if (dir.norm() < 1e-3) continue;
+    dir.normalize();
+    Vec3 axis(unit(rng), unit(rng), unit(rng));
+    axis -= axis.dot(dir) * dir;
+    if (axis.norm() < 1e-3) continue;
+    axis = 0.25e-3 * axis.normalized();
+    const Vec3 p0 = (2.6e-3 + 0.2e-3 * unit(rng)) * dir - axis, q0 = p0 + 2.0 * axis;
+    const double reach = 0.6e-3;
+    std::vector<int> candidates;
+    std::vector<double> bounds;
+    query.CandidateTriangles(*wall, p0, q0, reach, 1 << 20, &candidates, &bounds);
+    ASSERT_EQ(candidates.size(), bounds.size());
+    if (candidates.empty()) continue;
+    // Each end moved by up to 60 um; the slack is the larger move.
+    const Vec3 dp = 60e-6 * 0.577 * Vec3(unit(rng), unit(rng), unit(rng));
+    const Vec3 dq = 60e-6 * 0.577 * Vec3(unit(rng), unit(rng), unit(rng));
+    const Vec3 p = p0 + dp, q = q0 + dq;
+    WallCandidates stale;
+    stale.triangle = candidates.data();
+    stale.bound_m = bounds.data();
+    stale.count = static_cast<int>(candidates.size());
+    stale.slack_m = std::max(dp.norm(), dq.norm());
+    double brute = std::numeric_limits<double>::infinity();
+    for (int f : candidates) {
+      const auto& t = mesh.triangles[f];
+      brute = std::min(brute, ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]],
+                                                     mesh.vertices_m[t[2]]).distance);
+    }
+    const WallProximity near = NearestWall(*wall, stale, p, q, radius, reach - stale.slack_m);
+    ASSERT_TRUE(near.found);
+    EXPECT_NEAR(near.gap_m + radius, brute, 1e-15) << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_GT(checked, 250);
+}
+
+// The main detection takes a segment's wall candidates again in later steps
+// while they still cover what it needs (a Verlet list): along a deployment
+// into a bumpy sphere, its contacts are those of a detection that gathers
+// every list afresh, step after step, and lists were in fact taken again.
+TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
+  SimModel model;
+  CoilSpec spec;
+  spec.shape.kind = RestShapeKind::kThreeD;
+  spec.shape.length_m = 30e-3;
+  spec.shape.loop_diameter_m = 5e-3;
+  spec.shape.element_count = 60;
+  spec.primary_diameter_m = 0.254e-3;
+  CoilModel coil;
+  std::string error;
+  ASSERT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
+  model.coils.push_back(coil);
+  model.time_step_s = 1e-3;
+  model.wall = WallModel::Build(BumpySphere(3e-3, 4, 0.01, 4), WallCompliance{}, &error);
+  ASSERT_TRUE(model.wall) << error;
+  CatheterPose tip;
+  tip.tip_position_m = Vec3(0.0, 0.0, -1.5e-3);
+  SimData run, kept, fresh;
+  ASSERT_TRUE(MakeSimData(model, tip, &run, &error)) << error;
+  ASSERT_TRUE(MakeSimData(model, tip, &kept, &error)) << error;
+  ASSERT_TRUE(MakeSimData(model, tip, &fresh, &error)) << error;
+  StepInput input;
+  input.tip_pose = tip;
+  input.push_speed_m_per_s = 30e-3;
+  int compared = 0, stale_lists = 0;
+  for (int step = 0; step < 900; ++step) {
+    Step(model, input, &run);
+    ASSERT_NE(run.stats.status, StepStatus::kNonFinite);
+    // The step's start and end as the start and free motion of a detection.
+    for (SimData* d : {&kept, &fresh}) {
+      d->coils[0] = run.coils[0];
+      d->last_good = run.last_good;
+      d->wall_load_point_m = run.wall_load_point_m;
+      d->wall_load_force_n = run.wall_load_force_n;
+      d->previous_wall_load_point_m = run.previous_wall_load_point_m;
+      d->previous_wall_load_force_n = run.previous_wall_load_force_n;
+    }
+    std::fill(fresh.wall_candidate_reach_m.begin(), fresh.wall_candidate_reach_m.end(), 0.0);
+    std::fill(fresh.wall_clearance_m.begin(), fresh.wall_clearance_m.end(), -std::numeric_limits<double>::infinity());
+    const CoilPose& start = run.last_good.pose;
+    for (int k = 0; k < spec.shape.element_count; ++k) {
+      if (kept.wall_candidate_reach_m[k] > 0.0 &&
+          (kept.wall_candidate_x_m[2 * k] != start.x_m[k] || kept.wall_candidate_x_m[2 * k + 1] != start.x_m[k + 1])) {
+        ++stale_lists;
+      }
+    }
+    DetectCollisions(model, start, model.contact.alarm_distance_m, &kept);
+    DetectCollisions(model, start, model.contact.alarm_distance_m, &fresh);
+    ASSERT_EQ(kept.contacts.size(), fresh.contacts.size()) << "step " << step;
+    for (size_t i = 0; i < kept.contacts.size(); ++i) {
+      const Contact& a = kept.contacts[i];
+      const Contact& b = fresh.contacts[i];
+      ASSERT_EQ(a.kind, b.kind) << "step " << step;
+      ASSERT_EQ(a.element, b.element) << "step " << step;
+      EXPECT_NEAR(a.gap_m, b.gap_m, 1e-12) << "step " << step << " element " << a.element;
+      EXPECT_NEAR(a.xi, b.xi, 1e-9) << "step " << step << " element " << a.element;
+      EXPECT_LT((a.normal - b.normal).norm(), 1e-9) << "step " << step << " element " << a.element;
+      if (a.kind == ContactKind::kWall) ++compared;
+    }
+  }
+  EXPECT_GT(compared, 300);
+  EXPECT_GT(stale_lists, 300);
 }
 
 // A projection pass after a large correction: segment 0 has been thrown
