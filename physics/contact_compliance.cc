@@ -13,8 +13,6 @@ void ContactSpaceCompliance::Resize(int node_count, int max_contacts) {
   contact_of_slot_.clear();
   contact_of_slot_.reserve(max_contacts);
   carried_.setZero(3 * max_contacts, 6);
-  carried_next_.setZero(3 * max_contacts, 6);
-  pairs_.setZero(3 * max_contacts, 3);
 }
 
 void ContactSpaceCompliance::Update(const BlockTridiagonal& system) { system.InverseDiagonal(&inverse_diagonal_); }
@@ -47,12 +45,15 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
   size_t e = 0;
   while (e < entries_.size()) {
     const int j = entries_[e].node;
-    // Carry Z from node `at` to node j: Z <- Z (-G_at).
+    // Carry Z from node `at` to node j: Z <- Z (-G_at), slot by slot
+    // (fixed-size K x 6 blocks: no general matrix product).
     for (; at < j; ++at) {
-      auto z = carried_.topRows(K * active);
-      auto next = carried_next_.topRows(K * active);
-      next.noalias() = z * system.gain(at);
-      z = -next;
+      const Mat6 minus_gain = -system.gain(at);
+      for (int slot = 0; slot < active; ++slot) {
+        auto z = carried_.template middleRows<K>(K * slot);
+        const Eigen::Matrix<double, K, 6> row = z;
+        z.noalias() = row * minus_gain;
+      }
     }
     size_t end = e;
     while (end < entries_.size() && entries_[end].node == j) ++end;
@@ -61,14 +62,11 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
       const Entry& ef = entries_[f];
       const Rows rf = ef.weight * frames[ef.contact].template topRows<K>();
       const Loads y = c.leftCols<3>() * rf.transpose();  // C_jj r_f^T
-      if (active > 0) {  // pairs (n_k < j, n_l = j) and their transposes
-        auto s = pairs_.topLeftCorner(K * active, K);
-        s.noalias() = carried_.topRows(K * active) * y;
-        for (int slot = 0; slot < active; ++slot) {
-          const int a = contact_of_slot_[slot];
-          w.block<K, K>(K * a, K * ef.contact) += s.template middleRows<K>(K * slot);
-          w.block<K, K>(K * ef.contact, K * a) += s.template middleRows<K>(K * slot).transpose();
-        }
+      for (int slot = 0; slot < active; ++slot) {  // pairs (n_k < j, n_l = j) and their transposes
+        const int a = contact_of_slot_[slot];
+        const Eigen::Matrix<double, K, K> s = carried_.template middleRows<K>(K * slot) * y;
+        w.block<K, K>(K * a, K * ef.contact) += s;
+        w.block<K, K>(K * ef.contact, K * a) += s.transpose();
       }
       for (size_t g = e; g < end; ++g) {  // pairs at node j
         const Entry& eg = entries_[g];

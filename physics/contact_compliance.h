@@ -72,9 +72,9 @@ class ContactSpaceCompliance {
   std::vector<Entry> entries_;
   std::vector<int> slot_of_contact_;    // row block of a contact in carried_, -1: not yet reached
   std::vector<int> contact_of_slot_;
-  Eigen::MatrixXd carried_;             // (3 max_contacts) x 6: the rows Z_a, K per slot
-  Eigen::MatrixXd carried_next_;        // the same, workspace of one propagation
-  Eigen::MatrixXd pairs_;               // (3 max_contacts) x 3: Z Y for one entry
+  // (3 max_contacts) x 6, row-major: the rows Z_a, K per slot, each slot's
+  // block contiguous (carried and multiplied one fixed-size block at a time).
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> carried_;
 };
 
 }  // namespace coilsim::physics
