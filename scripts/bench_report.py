@@ -189,13 +189,55 @@ the sphere-3d coil at 40 mm deployed, about 36 contacts, and at 82 mm, about 147
   deployment but doubled the contacts (median 65 -> 129, max 348): step median 3.1 -> 4.9 ms, p99
   7.8 -> 35 ms (the two runs side by side). So the passes, without friction, still hold the tip.
 
-What is left: the median step (about 60 contacts) is now spent mostly in collision detection, the
-main one and the projection passes' (about 60 % of the samples: exact segment-triangle distances,
-the grid query and the bounds), then the compliance; the tail (150-280 contacts) in the dense
-Gauss-Seidel (O(m^2) per sweep) and the compliance (O(N m) rows carried, O(m^2) pairs). Reaching
-1 ms needs fewer exact wall tests per segment (a tighter bound than a triangle's sphere, or the last
-nearest triangle's neighbourhood first) and fewer passes, and for the tail a solver whose sweep is
-not O(m^2); the five-coil embolization needs detached coils that move."""
+Fourth day (step_profile at 46 mm deployed, about 45 contacts, binaries run in turn, 3 runs each;
+ranges are the runs):
+
+- **A plane bound for the wall candidates.** Of about 96 candidates per segment, 15 to 19 were
+  measured exactly: a triangle's sphere is a triangle's size below its distance. The bound is now the
+  larger of the sphere's and the plane's (the nearer end's distance to the triangle's plane when both
+  ends lie on one side). Near a smooth wall the plane bound is within micrometres of the distance. The
+  grid query hands each candidate over with its bound (the sphere distance was computed twice before).
+  `WallGrid.LowerBoundNeverExceedsTheDistance` checks the bound against every triangle and shows that
+  it leaves a third as many triangles to measure as the sphere alone. Detection 0.90-1.09 -> 0.63-0.76 ms.
+- **Candidate lists kept across steps (a Verlet list).** The main detection gathered every segment's
+  candidates anew each step: the grid query was the largest item in the profile. A list is now gathered
+  50 um farther than needed. It is taken again while the segment has moved less than that margin (and
+  still covers the alarm distance, the free displacement and the wall's indentation). Its bounds are
+  the ones taken when it was gathered, less how far the segment has moved since (a looser bound is
+  then recomputed before any exact test).
+  - At 10 mm/s, 78 to 80 % of the main detection's lists are taken again.
+  - Margins of 25, 100 and 150 um were measured; 50 um was fastest.
+  - `DetectCollisions.ListsTakenAgainGiveTheContactsOfFreshQueries` compares, step by step along a
+    deployment, the contacts found with lists taken again against those of fresh queries.
+  - Fixed on the way: the positions a list was gathered at were kept per node. A neighbouring segment
+    that gathered a list later overwrote the shared node, so the shift of the older list was
+    underestimated. They are now kept per segment.
+  - Detection 0.63-0.76 -> 0.36 ms, passes 0.77-0.88 -> 0.44 ms.
+  - Both changes are exact up to ties: the sphere-3d deployment ends with the same CESR to the last digit.
+- **Compliance without general matrix products.** Each node's carry of the rows, (3 m) x 6 by 6 x 6,
+  went through Eigen's blocked matrix product. It is now one fixed-size K x 6 block per contact, in
+  row-major storage. `BM_ContactCompliance`: 182 -> 120 us at 50 contacts, 1081 -> 740 us at 200.
+  The order of the sums changed, so the trajectories differ at round-off (Table 1 was measured again).
+- **Tried and not kept.**
+  - A predictor for the main solve's contacts. Traced, the segment with the worst overlap after the
+    main correction was, in 97 % of the steps that needed a pass, one not among the main solve's
+    contacts. The last step's correction had moved it by 200 um or more: the free motion carries the
+    coil far from where the contacts leave it. Keeping every surface that comes within the alarm
+    distance once the last step's correction is added removed nearly all passes at 20 mm (1.09 -> 0.04
+    a step). But it more than doubled the contacts later (104 -> 240-261 at 89 mm) and the step time
+    with them (3.7 -> 8.5-9.4 ms).
+  - Cholesky of the 6 x 6 pivots written out in loops: slower than Eigen's (block solve 75 -> 109 us).
+  - Inlining the point-segment distance: no difference measured.
+
+What is left: at the median (about 60 contacts) the step is about 0.25 ms of free motion, then about
+equal shares of detection, passes, compliance and solve. The passes exist because the main solve sees
+about half of the surfaces that touch at the end of the step (above): the rest get a frictionless
+normal correction. The tail (150-280 contacts) is in the dense Gauss-Seidel (O(m^2) per sweep, up to
+about 120 sweeps) and the compliance (O(m^2) pairs). Reaching 1 ms would need:
+- a free motion that starts closer to where the contacts leave the coil (the last step's contact
+  forces as loads), so that fewer contacts are missed and fewer passes run;
+- for the tail, a solver whose sweep is not O(m^2).
+The five-coil embolization needs detached coils that move."""
 
 
 def main():

@@ -101,6 +101,37 @@ std::shared_ptr<const WallModel> BuildWall(const WallMesh& mesh) {
   return wall;
 }
 
+// A model of one coil (straight or with a rest shape) inside the wall
+// `mesh` (default compliance, contacts on); a failure names what failed.
+SimModel CoilInWall(RestShapeKind kind, double length_m, int elements, double loop_diameter_m, const WallMesh& mesh) {
+  SimModel model;
+  CoilSpec spec;
+  spec.shape.kind = kind;
+  spec.shape.length_m = length_m;
+  spec.shape.loop_diameter_m = loop_diameter_m;
+  spec.shape.element_count = elements;
+  spec.primary_diameter_m = 0.254e-3;
+  CoilModel coil;
+  std::string error;
+  EXPECT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
+  model.coils.push_back(coil);
+  model.time_step_s = 1e-3;
+  model.wall = WallModel::Build(mesh, WallCompliance{}, &error);
+  EXPECT_TRUE(model.wall) << error;
+  return model;
+}
+
+// The nearest distance (m) from the segment (p, q) to the candidates, by brute force.
+double BruteNearest(const WallMesh& mesh, const std::vector<int>& candidates, const Vec3& p, const Vec3& q) {
+  double brute = std::numeric_limits<double>::infinity();
+  for (int f : candidates) {
+    const auto& t = mesh.triangles[f];
+    brute = std::min(brute, ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]],
+                                                   mesh.vertices_m[t[2]]).distance);
+  }
+  return brute;
+}
+
 TEST(WallGrid, CandidatesHoldEveryTriangleWithinReach) {
   const WallMesh mesh = BumpySphere(3e-3, 4, 0.02, 7);  // 5120 triangles, edges about 0.24 mm
   const auto wall = BuildWall(mesh);
@@ -150,10 +181,12 @@ TEST(WallGrid, CandidatesHoldEveryTriangleWithinReach) {
   EXPECT_LT(static_cast<double>(candidates_total), 4.0 * static_cast<double>(within_total) + 1.0);
 }
 
-// NearestWall measures only the candidates whose bounding sphere comes
-// nearer than the nearest so far: it must still find the nearest of all
-// (brute force over the same candidates).
-TEST(NearestWall, SpherePruningFindsTheNearestCandidate) {
+// NearestWall measures only the candidates whose lower bound (sphere and
+// plane, WallGrid::LowerBound) comes nearer than the nearest so far: it must
+// still find the nearest of all (brute force over the same candidates). The
+// same with the bounds taken where the segment was before it moved by up to
+// 60 um, less that slack (a list taken again in a later step or pass).
+TEST(NearestWall, PruningFindsTheNearestCandidate) {
   const WallMesh mesh = BumpySphere(3e-3, 4, 0.02, 7);
   const auto wall = BuildWall(mesh);
   ASSERT_TRUE(wall);
@@ -174,20 +207,28 @@ TEST(NearestWall, SpherePruningFindsTheNearestCandidate) {
     const Vec3 p = rad * dir - axis, q = rad * dir + axis;
     const double reach = 0.6e-3;
     std::vector<int> candidates;
-    query.CandidateTriangles(*wall, p, q, reach, 1 << 20, &candidates);
+    std::vector<double> bounds;
+    query.CandidateTriangles(*wall, p, q, reach, 1 << 20, &candidates, &bounds);
+    ASSERT_EQ(candidates.size(), bounds.size());
     if (candidates.empty()) continue;
-    double brute = std::numeric_limits<double>::infinity();
-    for (int f : candidates) {
-      const auto& t = mesh.triangles[f];
-      brute = std::min(brute, ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]],
-                                                     mesh.vertices_m[t[2]]).distance);
-    }
+    const double brute = BruteNearest(mesh, candidates, p, q);
     const WallProximity near = NearestWall(*wall, candidates, p, q, radius, reach);
     ASSERT_TRUE(near.found);
     EXPECT_NEAR(near.gap_m + radius, brute, 1e-15) << "trial " << trial;
     const auto& t = mesh.triangles[near.triangle];
     EXPECT_EQ(ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]], mesh.vertices_m[t[2]]).distance,
               brute);  // exact: the same distance function, the nearest triangle (or one tied with it)
+    // Moved since: each end by up to 60 um, the slack the larger move.
+    const Vec3 dp = 60e-6 * 0.577 * Vec3(unit(rng), unit(rng), unit(rng));
+    const Vec3 dq = 60e-6 * 0.577 * Vec3(unit(rng), unit(rng), unit(rng));
+    WallCandidates stale;
+    stale.triangle = candidates.data();
+    stale.bound_m = bounds.data();
+    stale.count = static_cast<int>(candidates.size());
+    stale.slack_m = std::max(dp.norm(), dq.norm());
+    const WallProximity moved = NearestWall(*wall, stale, p + dp, q + dq, radius, reach - stale.slack_m);
+    ASSERT_TRUE(moved.found);
+    EXPECT_NEAR(moved.gap_m + radius, BruteNearest(mesh, candidates, p + dp, q + dq), 1e-15) << "trial " << trial;
     ++checked;
   }
   EXPECT_GT(checked, 250);
@@ -245,75 +286,15 @@ TEST(WallGrid, LowerBoundNeverExceedsTheDistance) {
   EXPECT_LT(3 * left_by_both, left_by_sphere) << left_by_both << " against " << left_by_sphere;
 }
 
-// Bounds taken where the segment was, less how far it moved since (the
-// slack), still find the nearest candidate: segments shifted by up to
-// 60 um after their candidates and bounds were gathered.
-TEST(NearestWall, StaleBoundsLessTheSlackFindTheNearest) {
-  const WallMesh mesh = BumpySphere(3e-3, 4, 0.02, 9);
-  const auto wall = BuildWall(mesh);
-  ASSERT_TRUE(wall);
-  WallQuery query;
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const double radius = 0.127e-3;
-  int checked = 0;
-  for (int trial = 0; trial < 300; ++trial) {
-    Vec3 dir(unit(rng), unit(rng), unit(rng));
-    if (dir.norm() < 1e-3) continue;
-    dir.normalize();
-    Vec3 axis(unit(rng), unit(rng), unit(rng));
-    axis -= axis.dot(dir) * dir;
-    if (axis.norm() < 1e-3) continue;
-    axis = 0.25e-3 * axis.normalized();
-    const Vec3 p0 = (2.6e-3 + 0.2e-3 * unit(rng)) * dir - axis, q0 = p0 + 2.0 * axis;
-    const double reach = 0.6e-3;
-    std::vector<int> candidates;
-    std::vector<double> bounds;
-    query.CandidateTriangles(*wall, p0, q0, reach, 1 << 20, &candidates, &bounds);
-    ASSERT_EQ(candidates.size(), bounds.size());
-    if (candidates.empty()) continue;
-    // Each end moved by up to 60 um; the slack is the larger move.
-    const Vec3 dp = 60e-6 * 0.577 * Vec3(unit(rng), unit(rng), unit(rng));
-    const Vec3 dq = 60e-6 * 0.577 * Vec3(unit(rng), unit(rng), unit(rng));
-    const Vec3 p = p0 + dp, q = q0 + dq;
-    WallCandidates stale;
-    stale.triangle = candidates.data();
-    stale.bound_m = bounds.data();
-    stale.count = static_cast<int>(candidates.size());
-    stale.slack_m = std::max(dp.norm(), dq.norm());
-    double brute = std::numeric_limits<double>::infinity();
-    for (int f : candidates) {
-      const auto& t = mesh.triangles[f];
-      brute = std::min(brute, ClosestSegmentTriangle(p, q, mesh.vertices_m[t[0]], mesh.vertices_m[t[1]],
-                                                     mesh.vertices_m[t[2]]).distance);
-    }
-    const WallProximity near = NearestWall(*wall, stale, p, q, radius, reach - stale.slack_m);
-    ASSERT_TRUE(near.found);
-    EXPECT_NEAR(near.gap_m + radius, brute, 1e-15) << "trial " << trial;
-    ++checked;
-  }
-  EXPECT_GT(checked, 250);
-}
-
 // The main detection takes a segment's wall candidates again in later steps
 // while they still cover what it needs (a Verlet list): along a deployment
 // into a bumpy sphere, its contacts are those of a detection that gathers
 // every list afresh, step after step, and lists were in fact taken again.
 TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
-  SimModel model;
-  CoilSpec spec;
-  spec.shape.kind = RestShapeKind::kThreeD;
-  spec.shape.length_m = 30e-3;
-  spec.shape.loop_diameter_m = 5e-3;
-  spec.shape.element_count = 60;
-  spec.primary_diameter_m = 0.254e-3;
-  CoilModel coil;
+  const int elements = 60;
+  const SimModel model = CoilInWall(RestShapeKind::kThreeD, 30e-3, elements, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
+  ASSERT_TRUE(model.wall);
   std::string error;
-  ASSERT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
-  model.coils.push_back(coil);
-  model.time_step_s = 1e-3;
-  model.wall = WallModel::Build(BumpySphere(3e-3, 4, 0.01, 4), WallCompliance{}, &error);
-  ASSERT_TRUE(model.wall) << error;
   CatheterPose tip;
   tip.tip_position_m = Vec3(0.0, 0.0, -1.5e-3);
   SimData run, kept, fresh;
@@ -339,7 +320,7 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
     std::fill(fresh.wall_candidate_reach_m.begin(), fresh.wall_candidate_reach_m.end(), 0.0);
     std::fill(fresh.wall_clearance_m.begin(), fresh.wall_clearance_m.end(), -std::numeric_limits<double>::infinity());
     const CoilPose& start = run.last_good.pose;
-    for (int k = 0; k < spec.shape.element_count; ++k) {
+    for (int k = 0; k < elements; ++k) {
       if (kept.wall_candidate_reach_m[k] > 0.0 &&
           (kept.wall_candidate_x_m[2 * k] != start.x_m[k] || kept.wall_candidate_x_m[2 * k + 1] != start.x_m[k + 1])) {
         ++stale_lists;
@@ -371,18 +352,9 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
 // query reaches that far (before, it found no triangle, or one without the
 // depth of the axis, and the coil stayed outside).
 TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
-  SimModel model;
-  CoilSpec spec;
-  spec.shape.kind = RestShapeKind::kStraight;
-  spec.shape.length_m = 5e-3;
-  spec.shape.element_count = 10;
-  spec.primary_diameter_m = 0.254e-3;
-  CoilModel coil;
+  const SimModel model = CoilInWall(RestShapeKind::kStraight, 5e-3, 10, 6e-3, BumpySphere(3e-3, 4, 0.0, 1));
+  ASSERT_TRUE(model.wall);
   std::string error;
-  ASSERT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
-  model.coils.push_back(coil);
-  model.wall = WallModel::Build(BumpySphere(3e-3, 4, 0.0, 1), WallCompliance{}, &error);
-  ASSERT_TRUE(model.wall) << error;
   SimData data;
   ASSERT_TRUE(MakeSimData(model, CatheterPose{}, &data, &error)) << error;
   CoilData& c = data.coils[0];
