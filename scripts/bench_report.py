@@ -230,9 +230,9 @@ ranges are the runs):
   - Inlining the point-segment distance: no difference measured.
 
 What is left: at the median (about 60 contacts) the step is about 0.25 ms of free motion, then about
-equal shares of detection, passes, compliance and solve. The passes exist because the main solve sees
-about half of the surfaces that touch at the end of the step (above): the rest get a frictionless
-normal correction. The tail (150-280 contacts) is in the dense Gauss-Seidel (O(m^2) per sweep, up to
+equal shares of detection, passes, compliance and solve. The passes exist because the free motion
+carries the coil far from where the contacts leave it (above): surfaces it moved apart are no contacts
+of the main solve, and get a frictionless normal correction when the correction brings them back. The tail (150-280 contacts) is in the dense Gauss-Seidel (O(m^2) per sweep, up to
 about 120 sweeps) and the compliance (O(m^2) pairs). Reaching 1 ms would need:
 - a free motion that starts closer to where the contacts leave the coil (the last step's contact
   forces as loads), so that fewer contacts are missed and fewer passes run;
