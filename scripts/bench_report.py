@@ -219,10 +219,11 @@ ranges are the runs):
   row-major storage. `BM_ContactCompliance`: 182 -> 120 us at 50 contacts, 1081 -> 740 us at 200.
   The order of the sums changed, so the trajectories differ at round-off (Table 1 was measured again).
 - **Tried and not kept.**
-  - A predictor for the main solve's contacts. Traced, the segment with the worst overlap after the
-    main correction was, in 97 % of the steps that needed a pass, one not among the main solve's
-    contacts. The last step's correction had moved it by 200 um or more: the free motion carries the
-    coil far from where the contacts leave it. Keeping every surface that comes within the alarm
+  - A predictor for the main solve's contacts. I traced 300 steps at 10 mm/s from 46 mm and from
+    86 mm deployed (temporary counters, not kept). In 97 and 90 % of the steps that needed a pass,
+    the segment with the worst overlap after the main correction was not among the main solve's
+    contacts. In 99 and 95 % of those, the last step's correction had moved it by 200 um or more: the
+    free motion carries the coil far from where the contacts leave it. Keeping every surface that comes within the alarm
     distance once the last step's correction is added removed nearly all passes at 20 mm (1.09 -> 0.04
     a step). But it more than doubled the contacts later (104 -> 240-261 at 89 mm) and the step time
     with them (3.7 -> 8.5-9.4 ms).
