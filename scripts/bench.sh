@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Runs the benchmarks, keeps their outputs under BUILD/bench/ and writes
-# docs/BENCHMARKS.md (scripts/bench_report.py). Takes about an hour on the
+# docs/BENCHMARKS.md (scripts/bench_report.py). Takes 15 to 40 minutes on the
 # 2-core machine: most of it is the whole deployments (set COILSIM_BENCH_QUICK=1
 # to skip them; COILSIM_BENCH_KEEP=1 keeps a whole deployment whose result is
-# already in BUILD/bench/, from an earlier run of the same code).
+# already in BUILD/bench/, from an earlier run of the same code). The five-coil
+# embolization is stopped after COILSIM_BENCH_EMBOLIZATION_S seconds of wall
+# time (default 1500): among the rigid detached coils a coil can jam step after
+# step at about 0.8 s a step, and the report then tabulates the steps run.
 set -euo pipefail
 build="${1:-build}"
 out="$build/bench"
@@ -36,7 +39,8 @@ PY
   keep sphere-3d-h10ms || "$build/bin/coilsim-server" --batch --case "$out/sphere-3d-h10ms.json" \
     --result "$out/sphere-3d-h10ms.result.json" --timeline "$out/sphere-3d-h10ms.timeline.csv" || true
   echo "bench: a whole embolization, five coils of 200 beams (1000 beams) into a 7 mm sphere (timeline)"
-  keep embolization-7mm || "$build/bin/coilsim-server" --batch --case server/cases/embolization-7mm.json \
+  keep embolization-7mm || timeout "${COILSIM_BENCH_EMBOLIZATION_S:-1500}" \
+    "$build/bin/coilsim-server" --batch --case server/cases/embolization-7mm.json \
     --gesture server/gestures/embolize-5.json --result "$out/embolization-7mm.result.json" \
     --timeline "$out/embolization-7mm.timeline.csv" || true
 fi
