@@ -198,7 +198,8 @@ ranges are the runs):
   ends lie on one side). Near a smooth wall the plane bound is within micrometres of the distance. The
   grid query hands each candidate over with its bound (the sphere distance was computed twice before).
   `WallGrid.LowerBoundNeverExceedsTheDistance` checks the bound against every triangle and shows that
-  it leaves a third as many triangles to measure as the sphere alone. Detection 0.90-1.09 -> 0.63-0.76 ms.
+  it leaves about a quarter as many triangles to measure as the sphere alone (194 against 743 there).
+  Detection 0.90-1.09 -> 0.63-0.76 ms.
 - **Candidate lists kept across steps (a Verlet list).** The main detection gathered every segment's
   candidates anew each step: the grid query was the largest item in the profile. A list is now gathered
   50 um farther than needed. It is taken again while the segment has moved less than that margin (and
@@ -212,7 +213,7 @@ ranges are the runs):
   - Fixed on the way: the positions a list was gathered at were kept per node. A neighbouring segment
     that gathered a list later overwrote the shared node, so the shift of the older list was
     underestimated. They are now kept per segment.
-  - Detection 0.63-0.76 -> 0.36 ms, passes 0.77-0.88 -> 0.44 ms.
+  - Detection 0.64-0.75 -> 0.36 ms, passes 0.77-0.88 -> 0.44-0.45 ms (a second set of runs).
   - Both changes are exact up to ties: the sphere-3d deployment ends with the same CESR to the last digit.
 - **Compliance without general matrix products.** Each node's carry of the rows, (3 m) x 6 by 6 x 6,
   went through Eigen's blocked matrix product. It is now one fixed-size K x 6 block per contact, in
