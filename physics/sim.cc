@@ -91,7 +91,6 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.candidate_bounds_m.clear();
   d.candidate_bounds_m.reserve(d.candidate_triangles.capacity());
   d.pairs.clear();
-  d.pairs.reserve(16 * n + 64);
   d.obstacle_segments.clear();
   for (int c = 0; c < static_cast<int>(d.coils.size()); ++c) {
     if (c == index || !d.coils[c].detached) continue;
@@ -99,6 +98,9 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   }
   const int segments = cm.element_count;
   d.broadphase.Resize(segments + static_cast<int>(d.obstacle_segments.size()));
+  // Room for 64 overlapping boxes a segment, so that the broad phase's list
+  // does not grow in a step (past that it still works, and allocates).
+  d.pairs.reserve(64 * (static_cast<size_t>(segments) + d.obstacle_segments.size()) + 64);
   const double radius = 0.5 * cm.spec.primary_diameter_m + 0.5 * model.contact.alarm_distance_m;
   for (size_t s = 0; s < d.obstacle_segments.size(); ++s) {
     const auto& [c, k] = d.obstacle_segments[s];
