@@ -17,6 +17,7 @@ add_library(coilsim_physics STATIC
   geometry.cc
   wall.cc
   wall_grid.cc
+  segment_broadphase.cc
   collision.cc
   contact_compliance.cc
   contact_response.cc

@@ -4,42 +4,22 @@
 // (physics/wall_grid.h) gives the triangles within reach of each segment (the
 // alarm distance, its free displacement and the wall's indentation), and the
 // exact closest points of segment and triangle (physics/geometry.h) give the
-// contact. Coil-coil contacts: an FCL dynamic AABB tree over the segments gives
+// contact. Coil-coil contacts: the broad phase (physics/segment_broadphase.h) gives
 // the close pairs (adjacent segments excluded), then the exact closest points
 // of the two segments (both ends of the overlap for nearly parallel ones). Each
 // contact carries its point along the beam (linear shape functions, those of
 // the element), its frame [n t s], its free-motion gap and the free-motion
 // slip of its points.
-#include <memory>
 #include <vector>
 
 #include "physics/contact.h"
+#include "physics/segment_broadphase.h"
 
 namespace coilsim::physics {
 
 struct SimModel;
 struct CoilPose;
 struct SimData;
-
-// Reusable broad-phase state for coil-coil pairs (allocated by LoadCoil).
-class SegmentBroadphase {
- public:
-  SegmentBroadphase();
-  ~SegmentBroadphase();
-  SegmentBroadphase(SegmentBroadphase&&) noexcept;
-  SegmentBroadphase& operator=(SegmentBroadphase&&) noexcept;
-
-  // Sizes the tree for `count` segments (outside the step).
-  void Resize(int count);
-  // Places segment `id` as a capsule (p, q, radius); `active` = false hides it.
-  void Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool active);
-  // All pairs of active segments whose bounding boxes overlap, appended to `pairs`.
-  void OverlappingPairs(std::vector<std::pair<int, int>>* pairs);
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
 
 class WallModel;
 

@@ -68,7 +68,7 @@ std::shared_ptr<const WallModel> WallModel::Build(const WallMesh& mesh, const Wa
   }
   for (Vec3& n : wall->edge_normals_) n = n.norm() > 0.0 ? Vec3(n.normalized()) : n;
   for (Vec3& n : wall->vertex_normals_) n = n.norm() > 0.0 ? Vec3(n.normalized()) : n;
-  wall->grid_.Build(wall->mesh_);
+  wall->grid_.Build(wall->mesh_, wall->normals_);
   return wall;
 }
 

@@ -6,7 +6,7 @@
 #include "physics/wall.h"
 
 namespace coilsim::physics {
-void WallGrid::Build(const WallMesh& mesh) {
+void WallGrid::Build(const WallMesh& mesh, const std::vector<Vec3>& face_normals) {
   const auto& v = mesh.vertices_m;
   const int nf = static_cast<int>(mesh.triangles.size());
   Vec3 lo = v[0], hi = v[0];
@@ -20,10 +20,7 @@ void WallGrid::Build(const WallMesh& mesh) {
     const Vec3 c = (v[t[0]] + v[t[1]] + v[t[2]]) / 3.0;
     sphere_center_m_[f] = c;
     sphere_radius_m_[f] = std::max({(v[t[0]] - c).norm(), (v[t[1]] - c).norm(), (v[t[2]] - c).norm()});
-    // A degenerate triangle gets no plane: its plane bound is 0.
-    const Vec3 n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
-    const double area2 = n.norm();
-    plane_normal_[f] = area2 > 0.0 ? Vec3(n / area2) : Vec3::Zero();
+    plane_normal_[f] = face_normals[f];
     plane_offset_m_[f] = plane_normal_[f].dot(c);
     for (int i = 0; i < 3; ++i) {
       lo = lo.cwiseMin(v[t[i]]);

@@ -24,7 +24,9 @@ class WallGrid {
   // At most this many cells: the cell grows for large meshes.
   static constexpr int64_t kMaxCells = int64_t{1} << 22;
 
-  void Build(const WallMesh& mesh);
+  // `face_normals`: the unit normal of each triangle (WallModel's, which
+  // rejects degenerate triangles), the triangles' planes for LowerBound.
+  void Build(const WallMesh& mesh, const std::vector<Vec3>& face_normals);
   double cell_m() const { return cell_m_; }
   int64_t cell_count() const { return static_cast<int64_t>(cell_start_.size()) - 1; }
 
@@ -66,8 +68,8 @@ class WallGrid {
   std::vector<int32_t> cell_triangles_;
   std::vector<Vec3> sphere_center_m_;   // m, per triangle: centre of its bounding sphere (the centroid)
   std::vector<double> sphere_radius_m_; // m, farthest vertex from the centroid
-  std::vector<Vec3> plane_normal_;      // 1, per triangle: unit normal of its plane (zero when degenerate)
-  std::vector<double> plane_offset_m_;  // m, normal . (any vertex)
+  std::vector<Vec3> plane_normal_;      // 1, per triangle: unit normal of its plane
+  std::vector<double> plane_offset_m_;  // m, normal . centroid (the plane's offset)
 };
 
 }  // namespace coilsim::physics

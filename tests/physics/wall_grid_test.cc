@@ -4,10 +4,7 @@
 // every triangle. Whatever touches the segment's capsule grown by the reach
 // must be among the candidates. Also the wall's indentation field
 // (physics/contact_response.h) against the Boussinesq kernel of eq. 5.
-#include <atomic>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
@@ -28,93 +25,13 @@
 #include "physics/sim.h"
 #include "physics/step.h"
 #include "physics/wall.h"
-
-// Every heap allocation of this test binary is counted while `counting` is
-// set: malloc and its kin are interposed (glibc's own entry points do the
-// work), which catches operator new (it calls malloc) and Eigen's dynamic
-// matrices (they call malloc directly) alike.
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-void Count() {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t count, size_t size);
-void* __libc_realloc(void* pointer, size_t size);
-void* __libc_memalign(size_t alignment, size_t size);
-void __libc_free(void* pointer);
-void* malloc(size_t size) {
-  Count();
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) {
-  Count();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, size_t size) {
-  Count();
-  return __libc_realloc(pointer, size);
-}
-void* memalign(size_t alignment, size_t size) {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(size_t alignment, size_t size) {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, size_t alignment, size_t size) {
-  Count();
-  void* pointer = __libc_memalign(alignment, size);
-  if (pointer == nullptr) return ENOMEM;
-  *out = pointer;
-  return 0;
-}
-void free(void* pointer) { __libc_free(pointer); }
-}
+#include "tests/physics/walls.h"
 
 namespace coilsim::physics {
 namespace {
 
-// A closed sphere of radius r (m), an icosahedron subdivided `levels` times,
-// its vertices radially jittered by up to `bump` (relative) so that the mesh
-// is not a perfect sphere; triangles CCW seen from outside.
-WallMesh BumpySphere(double r, int levels, double bump, unsigned seed) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  WallMesh m;
-  m.vertices_m = {Vec3(-1, t, 0), Vec3(1, t, 0),  Vec3(-1, -t, 0), Vec3(1, -t, 0), Vec3(0, -1, t), Vec3(0, 1, t),
-                  Vec3(0, -1, -t), Vec3(0, 1, -t), Vec3(t, 0, -1), Vec3(t, 0, 1),  Vec3(-t, 0, -1), Vec3(-t, 0, 1)};
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},   {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (Vec3& v : m.vertices_m) v.normalize();
-  for (int l = 0; l < levels; ++l) {
-    std::vector<Eigen::Vector3i> next;
-    std::map<std::pair<int, int>, int> middle;
-    auto mid = [&](int a, int b) {
-      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto it = middle.find(key);
-      if (it != middle.end()) return it->second;
-      m.vertices_m.push_back((m.vertices_m[a] + m.vertices_m[b]).normalized());
-      return middle[key] = static_cast<int>(m.vertices_m.size()) - 1;
-    };
-    for (const Eigen::Vector3i& f : m.triangles) {
-      const int ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
-      next.push_back({f[0], ab, ca});
-      next.push_back({f[1], bc, ab});
-      next.push_back({f[2], ca, bc});
-      next.push_back({ab, bc, ca});
-    }
-    m.triangles = next;
-  }
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-bump, bump);
-  for (Vec3& v : m.vertices_m) v *= r * (1.0 + u(rng));
-  return m;
-}
+using test_walls::BumpySphere;
+using test_walls::CoilInWall;
 
 // The mesh as an FCL collision object (OBBRSS hierarchy).
 std::unique_ptr<fcl::CollisionObjectd> FclWall(const WallMesh& mesh) {
@@ -149,26 +66,6 @@ std::shared_ptr<const WallModel> BuildWall(const WallMesh& mesh) {
   auto wall = WallModel::Build(mesh, WallCompliance{}, &error);
   EXPECT_TRUE(wall) << error;
   return wall;
-}
-
-// A model of one coil (straight or with a rest shape) inside the wall
-// `mesh` (default compliance, contacts on); a failure names what failed.
-SimModel CoilInWall(RestShapeKind kind, double length_m, int elements, double loop_diameter_m, const WallMesh& mesh) {
-  SimModel model;
-  CoilSpec spec;
-  spec.shape.kind = kind;
-  spec.shape.length_m = length_m;
-  spec.shape.loop_diameter_m = loop_diameter_m;
-  spec.shape.element_count = elements;
-  spec.primary_diameter_m = 0.254e-3;
-  CoilModel coil;
-  std::string error;
-  EXPECT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
-  model.coils.push_back(coil);
-  model.time_step_s = 1e-3;
-  model.wall = WallModel::Build(mesh, WallCompliance{}, &error);
-  EXPECT_TRUE(model.wall) << error;
-  return model;
 }
 
 // The nearest distance (m) from the segment (p, q) to the candidates, by brute force.
@@ -492,52 +389,6 @@ TEST(WallIndentation, OneLoadFollowsTheBoussinesqKernel) {
 }
 
 
-// Once warmed up, a contact step allocates nothing, but in a step where a
-// segment leaves the catheter: FCL's tree of the coil-coil broad phase
-// allocates when it registers the segment (keeping every segment registered
-// would avoid it, but changes the order of the pairs and so the
-// trajectories: left for a change that measures them again). Every other
-// buffer of the step is sized when the coil is loaded or on first use.
-// Counted step by step over 400 steps of a deployment into a bumpy sphere,
-// with wall and coil-coil contacts and projection passes, after 400 steps
-// of warm-up.
-TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
-  const SimModel model = CoilInWall(RestShapeKind::kThreeD, 30e-3, 60, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
-  ASSERT_TRUE(model.wall);
-  CatheterPose tip;
-  tip.tip_position_m = Vec3(0.0, 0.0, -1.5e-3);
-  SimData data;
-  std::string error;
-  ASSERT_TRUE(MakeSimData(model, tip, &data, &error)) << error;
-  StepInput input;
-  input.tip_pose = tip;
-  input.push_speed_m_per_s = 30e-3;
-  for (int step = 0; step < 400; ++step) Step(model, input, &data);
-  auto free_segments = [&] {
-    int count = 0;
-    const auto& held = data.coils[0].held;
-    for (size_t k = 0; k + 1 < held.size(); ++k) count += !(held[k] && held[k + 1]);
-    return count;
-  };
-  int contact_steps = 0, pass_steps = 0, release_steps = 0;
-  long elsewhere = 0;
-  for (int step = 0; step < 400; ++step) {
-    const int before = free_segments();
-    allocations = 0;
-    counting = true;
-    Step(model, input, &data);
-    counting = false;
-    const bool released = free_segments() > before;
-    release_steps += released;
-    if (!released) elsewhere += allocations.load();
-    contact_steps += data.contact_stats.count > 0;
-    pass_steps += data.contact_stats.projection_passes > 0;
-  }
-  EXPECT_EQ(elsewhere, 0);
-  EXPECT_GT(release_steps, 10);
-  EXPECT_GT(contact_steps, 300);
-  EXPECT_GT(pass_steps, 10);
-}
 
 }  // namespace
 }  // namespace coilsim::physics

@@ -1,0 +1,114 @@
+// Heap allocations of the simulation step, counted (the real-time loop must
+// not wait on the allocator).
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "physics/step.h"
+#include "tests/physics/walls.h"
+
+// Every heap allocation of this test binary is counted while `counting` is
+// set: malloc and its kin are interposed (glibc's own entry points do the
+// work), which catches operator new (it calls malloc) and Eigen's dynamic
+// matrices (they call malloc directly) alike.
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+void Count() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* pointer, size_t size);
+void* __libc_memalign(size_t alignment, size_t size);
+void __libc_free(void* pointer);
+void* malloc(size_t size) {
+  Count();
+  return __libc_malloc(size);
+}
+void* calloc(size_t count, size_t size) {
+  Count();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, size_t size) {
+  Count();
+  return __libc_realloc(pointer, size);
+}
+void* memalign(size_t alignment, size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(size_t alignment, size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, size_t alignment, size_t size) {
+  Count();
+  void* pointer = __libc_memalign(alignment, size);
+  if (pointer == nullptr) return ENOMEM;
+  *out = pointer;
+  return 0;
+}
+void free(void* pointer) { __libc_free(pointer); }
+}
+
+namespace coilsim::physics {
+namespace {
+
+using test_walls::BumpySphere;
+using test_walls::CoilInWall;
+
+// Once warmed up, a contact step allocates nothing, but in a step where a
+// segment leaves the catheter: FCL's tree of the coil-coil broad phase
+// allocates when it registers the segment (keeping every segment registered
+// would avoid it, but changes the order of the pairs and so the
+// trajectories: left for a change that measures them again). Every other
+// buffer of the step is sized when the coil is loaded or on first use.
+// Counted step by step over 400 steps of a deployment into a bumpy sphere,
+// with wall and coil-coil contacts and projection passes, after 400 steps
+// of warm-up.
+TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
+  const SimModel model = CoilInWall(RestShapeKind::kThreeD, 30e-3, 60, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
+  ASSERT_TRUE(model.wall);
+  CatheterPose tip;
+  tip.tip_position_m = Vec3(0.0, 0.0, -1.5e-3);
+  SimData data;
+  std::string error;
+  ASSERT_TRUE(MakeSimData(model, tip, &data, &error)) << error;
+  StepInput input;
+  input.tip_pose = tip;
+  input.push_speed_m_per_s = 30e-3;
+  for (int step = 0; step < 400; ++step) Step(model, input, &data);
+  auto free_segments = [&] {
+    int count = 0;
+    const auto& held = data.coils[0].held;
+    for (size_t k = 0; k + 1 < held.size(); ++k) count += !(held[k] && held[k + 1]);
+    return count;
+  };
+  int contact_steps = 0, pass_steps = 0, release_steps = 0;
+  long elsewhere = 0;
+  for (int step = 0; step < 400; ++step) {
+    const int before = free_segments();
+    allocations = 0;
+    counting = true;
+    Step(model, input, &data);
+    counting = false;
+    const bool released = free_segments() > before;
+    release_steps += released;
+    if (!released) elsewhere += allocations.load();
+    contact_steps += data.contact_stats.count > 0;
+    pass_steps += data.contact_stats.projection_passes > 0;
+  }
+  EXPECT_EQ(elsewhere, 0);
+  EXPECT_GT(release_steps, 10);
+  EXPECT_GT(contact_steps, 300);
+  EXPECT_GT(pass_steps, 10);
+}
+
+}  // namespace
+}  // namespace coilsim::physics
