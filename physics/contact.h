@@ -48,6 +48,14 @@ struct ContactParams {
   // After a jam the feed holds (no further push; pulling back is allowed)
   // this long, so that the coil relaxes before it is pushed again.
   double jam_hold_s = 0.02;  // s
+  // A step that jams is taken again, from the state before it, as this many
+  // sub-steps of h / n (1: it is not). In a dense pack the free motion can
+  // spring the coil back by 0.6 mm in a 1 ms step, through the wires it
+  // rests on, where the frames frozen at the free motion no longer hold and
+  // the passes cannot recover; over a tenth of the step it springs back far
+  // less. In the five-coil embolization 10 sub-steps took 72 of the first 73
+  // jammed steps through (4: 85 of 93).
+  int jam_substeps = 10;
   // Gauss-Seidel stopping test in scaled units (lengths in wire diameters):
   // 1e-3 d is 0.25 um for a 10 coil, 4 times below the projection tolerance
   // and 20 times below the 5 um penetration budget; warm-started from the

@@ -90,7 +90,7 @@ double ApplyCorrection(const SimModel& model, SimData* data, ForceOf force_of,
   SimData& d = *data;
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
-  const double h = model.time_step_s;
+  const double h = d.substep_s;
   d.correction.setZero();
   NodeWeight nodes[4];
   for (size_t a = 0; a < d.contacts.size(); ++a) {
@@ -295,9 +295,9 @@ void ContactResponse(const SimModel& model, SimData* data) {
   ApplyCorrection(model, data,
                   [&](int a) -> Vec3 { return FrameRows(d.contacts[a]).transpose() * r.segment<3>(3 * a); });
   {
-    d.timings.compliance_s = compliance_s;
-    d.timings.solve_s = solve_s;
-    d.timings.correction_s = clock.Lap();
+    d.timings.compliance_s += compliance_s;
+    d.timings.solve_s += solve_s;
+    d.timings.correction_s += clock.Lap();
   }
 }
 

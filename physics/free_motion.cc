@@ -9,7 +9,7 @@ StepStatus FreeMotion(const SimModel& model, SimData* data) {
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
   const int n = cm.node_count;
-  const double h = model.time_step_s;
+  const double h = d.substep_s;
   const double alpha = cm.spec.rayleigh_mass_per_s;
   const double beta = cm.spec.rayleigh_stiffness_s;
 

@@ -28,6 +28,7 @@ bool MakeSimData(const SimModel& model, const CatheterPose& tip, SimData* data, 
   // Reset the session state; the workspace is (re)sized by LoadCoil.
   d.time_s = 0.0;
   d.step = 0;
+  d.substep_s = model.time_step_s;
   d.active_coil = 0;
   d.catheter = CatheterState{};
   d.catheter.pose = tip;

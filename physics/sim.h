@@ -60,6 +60,7 @@ struct StepStats {
   double elastic_energy_j = 0.0;  // J, at the start of the step
   int free_nodes = 0;             // 1
   int line_search_halvings = 0;   // 1, times the free-motion increment was halved this step
+  int substeps = 0;               // 1, sub-steps the step was taken again in after it jammed (0: none)
   StepStatus status = StepStatus::kOk;
 };
 
@@ -79,8 +80,9 @@ struct ContactStepStats {
 };
 
 // Wall-clock time of the step's stages (s), for profiling (steady clock; a
-// few clock reads per step). The projection passes' detection and response
-// are counted in `passes_s`, not in the other fields.
+// few clock reads per step), summed over its sub-steps when it was taken
+// again. The projection passes' detection and response are counted in
+// `passes_s`, not in the other fields.
 struct StepTimings {
   double free_motion_s = 0.0;  // s, assembly, factorisation, solve, line search
   double detection_s = 0.0;    // s, the main collision detection
@@ -95,6 +97,7 @@ struct SimCounters {
   int64_t non_finite_states = 0;       // steps that produced NaN or infinity
   int64_t recoveries = 0;              // failed steps undone (last good state restored)
   int64_t jammed_steps = 0;            // steps undone because they left an overlap (StepStatus::kJammed)
+  int64_t substepped_steps = 0;        // steps that jammed and were taken again in sub-steps (ContactParams::jam_substeps)
   int64_t rejected_passes = 0;         // steps whose last projection passes were discarded for an earlier, better state
   int64_t line_searches = 0;           // steps whose increment had to be shortened
   int64_t contact_not_converged = 0;   // steps whose contact solve stopped at max iterations
@@ -106,6 +109,7 @@ struct SimCounters {
 struct SimData {
   double time_s = 0.0;      // s
   int64_t step = 0;         // 1, steps taken
+  double substep_s = 0.0;   // s, length of the step being taken: SimModel::time_step_s, or a fraction of it while a jammed step is taken again (step.cc)
   int feed_hold_steps = 0;  // 1, steps left in which the feed does not push further (after a jam)
   int active_coil = 0;      // index into SimModel::coils
   CatheterState catheter;   // at the end of the last step

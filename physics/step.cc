@@ -14,7 +14,7 @@ void AdvanceCatheter(const SimModel& model, const StepInput& input, SimData* dat
   SimData& d = *data;
   const CoilModel& cm = model.coils[d.active_coil];
   CoilData& coil = d.coils[d.active_coil];
-  const double h = model.time_step_s;
+  const double h = d.substep_s;
   const double vmax = model.max_push_speed_m_per_s;
   CatheterState& c = d.catheter;
 
@@ -70,17 +70,20 @@ const char* StepStatusName(StepStatus status) {
   return "?";
 }
 
-void Step(const SimModel& model, const StepInput& input, SimData* data) {
+namespace {
+
+// One step of length d.substep_s from the active coil's state: the catheter,
+// the free motion, the contacts and their passes. A step that fails is undone
+// (the state before it restored, at rest); the caller counts jams.
+StepStatus TakeStep(const SimModel& model, const StepInput& input, SimData* data) {
   SimData& d = *data;
   CoilData& coil = d.coils[d.active_coil];
   d.last_good = coil;  // same sizes every step: no allocation
   d.last_good_catheter = d.catheter;
   AdvanceCatheter(model, input, data);
-  if (d.feed_hold_steps > 0) --d.feed_hold_steps;
-  d.timings = StepTimings{};
   Stopwatch clock;
   StepStatus status = FreeMotion(model, data);
-  d.timings.free_motion_s = clock.Lap();
+  d.timings.free_motion_s += clock.Lap();
   d.contact_stats = ContactStepStats{};
   if (status == StepStatus::kOk && model.contact.enabled) {
     d.wall_indentation_max_m = 0.0;
@@ -89,7 +92,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     d.wall_load_point_m.clear();
     d.wall_load_force_n.clear();
     DetectCollisions(model, d.last_good.pose, model.contact.alarm_distance_m, data);
-    d.timings.detection_s = clock.Lap();
+    d.timings.detection_s += clock.Lap();
     ContactResponse(model, data);
     clock.Lap();  // the response times its own parts
     const ContactStepStats main = d.contact_stats;
@@ -133,7 +136,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
       ++d.counters.rejected_passes;
       worst = best_worst;
     }
-    d.timings.passes_s = clock.Lap();
+    d.timings.passes_s += clock.Lap();
     // Report the main solve's statistics (stick / slip, iterations).
     d.contact_stats = main;
     d.contact_stats.projection_passes = passes;
@@ -150,12 +153,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   if (status != StepStatus::kOk) {
     if (status == StepStatus::kFactorizationFailed) ++d.counters.factorization_failures;
     if (status == StepStatus::kNonFinite) ++d.counters.non_finite_states;
-    if (status == StepStatus::kJammed) {
-      ++d.counters.jammed_steps;
-      d.feed_hold_steps = std::max(1, static_cast<int>(std::lround(model.contact.jam_hold_s / model.time_step_s)));
-    } else {
-      ++d.counters.recoveries;
-    }
+    if (status != StepStatus::kJammed) ++d.counters.recoveries;
     coil = d.last_good;
     d.catheter = d.last_good_catheter;
     // The wall as the last good step left it (copies within capacity).
@@ -163,6 +161,50 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     d.wall_load_force_n.assign(d.previous_wall_load_force_n.begin(), d.previous_wall_load_force_n.end());
     for (auto& v : coil.v_m_per_s) v.setZero();
     for (auto& w : coil.w_rad_per_s) w.setZero();
+  }
+  return status;
+}
+
+CatheterPose Between(const CatheterPose& a, const CatheterPose& b, double s) {
+  CatheterPose p;
+  p.tip_position_m = (1.0 - s) * a.tip_position_m + s * b.tip_position_m;
+  p.tip_orientation = a.tip_orientation.slerp(s, b.tip_orientation);
+  return p;
+}
+
+}  // namespace
+
+StepStatus TakeSubsteps(const SimModel& model, const StepInput& input, int n, SimData* data) {
+  SimData& d = *data;
+  const CatheterPose tip_before = d.catheter.pose;
+  d.substep_s = model.time_step_s / n;
+  StepInput part = input;
+  StepStatus status = StepStatus::kOk;
+  for (int i = 0; i < n; ++i) {
+    part.tip_pose = Between(tip_before, input.tip_pose, static_cast<double>(i + 1) / n);
+    status = TakeStep(model, part, data);
+    if (status != StepStatus::kOk) break;
+  }
+  d.substep_s = model.time_step_s;
+  return status;
+}
+
+void Step(const SimModel& model, const StepInput& input, SimData* data) {
+  SimData& d = *data;
+  d.timings = StepTimings{};
+  d.stats.substeps = 0;
+  d.substep_s = model.time_step_s;
+  StepStatus status = TakeStep(model, input, data);
+  const int n = model.contact.jam_substeps;
+  if (status == StepStatus::kJammed && n > 1) {  // taken again from the state before it (TakeStep undid it)
+    ++d.counters.substepped_steps;
+    d.stats.substeps = n;
+    status = TakeSubsteps(model, input, n, data);
+  }
+  if (d.feed_hold_steps > 0) --d.feed_hold_steps;
+  if (status == StepStatus::kJammed) {
+    ++d.counters.jammed_steps;
+    d.feed_hold_steps = std::max(1, static_cast<int>(std::lround(model.contact.jam_hold_s / model.time_step_s)));
   }
   d.stats.status = status;
   ++d.step;

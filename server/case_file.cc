@@ -200,6 +200,11 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
     r.Fail("case.contact.projection_passes must be a whole number from 0 to 100");
   }
   cp.projection_passes = static_cast<int>(passes);
+  const double substeps = r.Number(contact, "jam_substeps", "case.contact", cp.jam_substeps);
+  if (r.ok() && !(substeps >= 1 && substeps <= 100 && substeps == std::floor(substeps))) {
+    r.Fail("case.contact.jam_substeps must be a whole number from 1 to 100");
+  }
+  cp.jam_substeps = static_cast<int>(substeps);
   if (r.ok() && !(cp.alarm_distance_m > 0.0 && cp.wall_friction >= 0.0 && cp.self_friction >= 0.0 &&
                   cp.solver.tolerance > 0.0 && max_iterations >= 1 && max_iterations <= 1e6 && max_contacts >= 1 &&
                   max_contacts <= 5000)) {

@@ -26,3 +26,4 @@ target_link_libraries(wall_grid_test PRIVATE fcl)
 coilsim_physics_test(line_contact_test)
 # Interposes malloc to count the step's heap allocations: a binary of its own.
 coilsim_physics_test(step_allocation_test)
+coilsim_physics_test(substep_test)

@@ -76,6 +76,8 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "replace", "path": "/time_step_s", "value": 1e-300}])", "time_step_s"},
       {R"([{"op": "replace", "path": "/run/max_sim_time_s", "value": 1e9}])", "max_sim_time_s"},
       {R"([{"op": "add", "path": "/catheter", "value": {"direction": [1e200, 1e200, 0]}}])", "direction"},
+      {R"([{"op": "add", "path": "/contact", "value": {"jam_substeps": 0}}])", "jam_substeps"},
+      {R"([{"op": "add", "path": "/contact", "value": {"jam_substeps": 2.5}}])", "jam_substeps"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
@@ -167,6 +169,37 @@ TEST(Batch, DetachResetAndUnfinishedRuns) {
   EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.005, 1e-9);  // 0.5 s at 10 mm/s after the reset
   EXPECT_NEAR(r["sim_time_s"].get<double>(), 2.0, 1e-9);
   EXPECT_NE(r["status"].get<std::string>().find("max_sim_time_s"), std::string::npos);
+}
+
+// The second coil of the five-coil embolization, pushed at 20 mm/s against
+// the first (detached, rigid): from 8.7 s on, steps jam at h = 1 ms (the free
+// motion springs the coil back through the wires it rests on). Taken again in
+// 10 sub-steps (ContactParams::jam_substeps), most of them go through, and no
+// overlap above the 5 um jam tolerance is left. (At 1 sub-step, each of those
+// steps stays jammed and the feed holds: measured, docs/BENCHMARKS.md.)
+TEST(Batch, JammedStepsAreTakenAgainInSubsteps) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(LoadCase(std::string(COILSIM_CASES_DIR) + "/embolization-7mm.json", &c, &error)) << error;
+  c.run.max_sim_time_s = 9.0;
+  BatchOptions options;
+  options.has_gesture = true;
+  ASSERT_TRUE(ParseGesture(json::parse(R"({"commands": [
+      {"t_s": 0, "kind": "push", "speed_mm_per_s": 20},
+      {"t_s": 5.6, "kind": "detach"},
+      {"t_s": 5.7, "kind": "next-coil"},
+      {"t_s": 5.7, "kind": "push", "speed_mm_per_s": 20},
+      {"t_s": 9.0, "kind": "stop"}]})"),
+                           &options.gesture, &error));
+  const json r = RunBatch(c, options);
+  EXPECT_EQ(r["rejected_commands"].size(), 0u);
+  const int64_t substepped = r["counters"]["substepped_steps"].get<int64_t>();
+  const int64_t jammed = r["counters"]["jammed_steps"].get<int64_t>();
+  EXPECT_GE(substepped, 1);
+  EXPECT_LE(2 * jammed, substepped);  // most go through
+  EXPECT_EQ(r["counters"]["recoveries"], 0);
+  EXPECT_LT(r["max_wall_penetration_m"].get<double>(), 5e-6);
+  EXPECT_LT(r["max_self_penetration_m"].get<double>(), 5e-6);
 }
 
 // A coil pushed into a closed 6 mm sphere meets the wall after about 4 mm
