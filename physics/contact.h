@@ -42,6 +42,14 @@ struct ContactParams {
   // most `projection_passes` times). 0 passes is the paper's single solve.
   double projection_tolerance_m = 1e-6;  // m
   int projection_passes = 60;
+  // The passes also end when this many in a row have not reduced the overlap
+  // below the best they reached: the step then jams (and is taken again in
+  // sub-steps, below). In the five-coil embolization, 102 of 141 jammed
+  // steps had reached their best within the first 5 passes and wandered for
+  // the remaining 55 (up to 4 mm deep), at about 10 to 20 ms a pass; of the
+  // steps that went through after more than 10 passes, 22 of 440 had a run of
+  // more than 10 that did not improve.
+  int projection_stall_passes = 10;
   // A step whose passes leave an overlap above this is undone (kJammed): the
   // penetration budget (2 % of a 10 coil's diameter).
   double jam_overlap_m = 5e-6;  // m

@@ -107,6 +107,7 @@ StepStatus TakeStep(const SimModel& model, const StepInput& input, SimData* data
     // is nearly singular, and passes that throw the coil deeper (up to 1 mm
     // into the wall, seen in the five-coil embolization) are not kept.
     int passes = 0;
+    int since_best = 0;  // passes in a row that did not improve on the best state
     double worst = 0.0;
     double best_worst = std::numeric_limits<double>::infinity();  // m, smallest overlap the passes reached
     size_t best_loads = 0;
@@ -116,8 +117,11 @@ StepStatus TakeStep(const SimModel& model, const StepInput& input, SimData* data
       DetectCollisions(model, coil.pose, tolerance, data, CandidateMode::kReuse);
       worst = 0.0;
       for (const Contact& c : d.contacts) worst = std::max(worst, -c.gap_m);
-      const bool last = worst <= tolerance || passes >= model.contact.projection_passes;
-      if (worst < best_worst) {
+      const bool improved = worst < best_worst;
+      since_best = improved ? 0 : since_best + 1;
+      const bool last = worst <= tolerance || passes >= model.contact.projection_passes ||
+                        since_best >= model.contact.projection_stall_passes;
+      if (improved) {
         best_worst = worst;
         if (last) break;  // the state is the best: nothing to keep aside
         d.pass_best = coil;  // same sizes: no allocation after the first pass

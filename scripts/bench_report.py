@@ -95,8 +95,12 @@ def summarise(rows):
         "pen_max_um": 1e6 * max(max(float(r["max_wall_penetration_m"]), float(r["max_self_penetration_m"])) for r in rows),
         # (timelines before the status column count no jam)
         "jammed": sum(1 for r in rows if r.get("status") == "jammed"),
+        # steps that jammed at h and were taken again in sub-steps (timelines before the column: none)
+        "substepped": sum(1 for r in rows if (r.get("substeps") or "0") != "0"),
+        # the steps taken once: not jammed, not taken again in sub-steps
         "ok_mean": (lambda ok: sum(ok) / len(ok) if ok else float("nan"))(
-            [float(r["step_time_ms"]) for r in rows if r.get("status", "ok") == "ok"]),
+            [float(r["step_time_ms"]) for r in rows
+             if r.get("status", "ok") == "ok" and (r.get("substeps") or "0") == "0"]),
         "obstacle_median": statistics.median(int(float(r.get("obstacle_contacts") or 0)) for r in rows),
     }
     if rows[0].get("passes_ms") not in (None, ""):
@@ -328,14 +332,14 @@ def main():
                if load_json(os.path.join(bench, 'embolization-7mm.result.json'))
                else "no result file: the run was stopped before its end (see the coil table)."))
         add("")
-        add("| coil | steps | median ms | p90 ms | p99 ms | steps/s (1 / mean) | steps/s of the steps not jammed | contacts median / max | of them with detached coils (median) | jammed steps | max overlap |")
-        add("|---|---|---|---|---|---|---|---|---|---|---|")
+        add("| coil | steps | median ms | p90 ms | p99 ms | steps/s (1 / mean) | steps/s of the steps taken once | contacts median / max | of them with detached coils (median) | steps taken again in sub-steps | jammed steps | max overlap |")
+        add("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for coil in sorted({int(r["active_coil"]) for r in rows}):
             part = [r for r in rows if int(r["active_coil"]) == coil]
             c_ = summarise(part)
             add(f"| {coil} ({200 * (coil + 1)} beams in the sac) | {c_['steps']} | {c_['median']:.2f} | {c_['p90']:.2f} | "
                 f"{c_['p99']:.2f} | {1e3 / c_['mean']:.0f} | {1e3 / c_['ok_mean']:.0f} | {c_['contacts_median']:.0f} / {c_['contacts_max']} | "
-                f"{c_['obstacle_median']:.0f} | {c_['jammed']} | {c_['pen_max_um']:.1f} um |")
+                f"{c_['obstacle_median']:.0f} | {c_['substepped']} | {c_['jammed']} | {c_['pen_max_um']:.1f} um |")
         add("")
         result = load_json(os.path.join(bench, "embolization-7mm.result.json"))
         if result:
@@ -363,7 +367,7 @@ def main():
                 ok_rate = 1e3 / summarise(last)["ok_mean"]
                 add(f"1000 beams with contacts at >= 60 steps/s: **{'met' if rate >= 60 else 'not met'}** "
                     f"({rate:.0f} steps/s over the last coil of the embolization, {ok_rate:.0f} over its steps "
-                    f"that were not jammed; 200 of the 1000 beams are simulated, the 800 of the detached coils are "
+                    f"taken once, neither jammed nor taken again in sub-steps; 200 of the 1000 beams are simulated, the 800 of the detached coils are "
                     f"fixed obstacles).")
             else:
                 add(f"1000 beams with contacts at >= 60 steps/s: **not measured** — the embolization run "

@@ -200,6 +200,11 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
     r.Fail("case.contact.projection_passes must be a whole number from 0 to 100");
   }
   cp.projection_passes = static_cast<int>(passes);
+  const double stall = r.Number(contact, "projection_stall_passes", "case.contact", cp.projection_stall_passes);
+  if (r.ok() && !(stall >= 1 && stall <= 100 && stall == std::floor(stall))) {
+    r.Fail("case.contact.projection_stall_passes must be a whole number from 1 to 100");
+  }
+  cp.projection_stall_passes = static_cast<int>(stall);
   const double substeps = r.Number(contact, "jam_substeps", "case.contact", cp.jam_substeps);
   if (r.ok() && !(substeps >= 1 && substeps <= 100 && substeps == std::floor(substeps))) {
     r.Fail("case.contact.jam_substeps must be a whole number from 1 to 100");

@@ -78,6 +78,7 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/catheter", "value": {"direction": [1e200, 1e200, 0]}}])", "direction"},
       {R"([{"op": "add", "path": "/contact", "value": {"jam_substeps": 0}}])", "jam_substeps"},
       {R"([{"op": "add", "path": "/contact", "value": {"jam_substeps": 2.5}}])", "jam_substeps"},
+      {R"([{"op": "add", "path": "/contact", "value": {"projection_stall_passes": 0}}])", "stall"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
