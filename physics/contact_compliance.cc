@@ -62,16 +62,19 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
       const Entry& ef = entries_[f];
       const Rows rf = ef.weight * frames[ef.contact].template topRows<K>();
       const Loads y = c.leftCols<3>() * rf.transpose();  // C_jj r_f^T
-      for (int slot = 0; slot < active; ++slot) {  // pairs (n_k < j, n_l = j) and their transposes
+      // Pairs (n_k < j, n_l = j), into the block column of contact ef
+      // only (its transposes come with the symmetrisation below: writing
+      // them here scattered one block into every block column, which at
+      // 500 contacts cost most of the time).
+      auto column = w.middleCols<K>(K * ef.contact);
+      for (int slot = 0; slot < active; ++slot) {
         const int a = contact_of_slot_[slot];
-        const Eigen::Matrix<double, K, K> s = carried_.template middleRows<K>(K * slot) * y;
-        w.block<K, K>(K * a, K * ef.contact) += s;
-        w.block<K, K>(K * ef.contact, K * a) += s.transpose();
+        column.template middleRows<K>(K * a).noalias() += carried_.template middleRows<K>(K * slot) * y;
       }
-      for (size_t g = e; g < end; ++g) {  // pairs at node j
+      for (size_t g = e; g < end; ++g) {  // pairs at node j (both orders: half now, half by the symmetrisation)
         const Entry& eg = entries_[g];
-        w.block<K, K>(K * eg.contact, K * ef.contact).noalias() +=
-            (eg.weight * frames[eg.contact].template topRows<K>()) * y.template topRows<3>();
+        column.template middleRows<K>(K * eg.contact).noalias() +=
+            (0.5 * eg.weight * frames[eg.contact].template topRows<K>()) * y.template topRows<3>();
       }
     }
     for (size_t g = e; g < end; ++g) {  // the entries at j join the carried rows
@@ -87,6 +90,24 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
     }
     e = end;
   }
+  // W = X + X^T, in place, in tiles (both halves of a tile pair stay in cache).
+  const int n = K * m;
+  constexpr int kTile = 64;
+  for (int jb = 0; jb < n; jb += kTile) {
+    const int j_end = std::min(jb + kTile, n);
+    for (int ib = 0; ib <= jb; ib += kTile) {
+      const int i_end = std::min(ib + kTile, n);
+      for (int j = jb; j < j_end; ++j) {
+        const int i_last = ib == jb ? j : i_end;  // the diagonal tile: i < j
+        for (int i = ib; i < i_last; ++i) {
+          const double v = w(i, j) + w(j, i);
+          w(i, j) = v;
+          w(j, i) = v;
+        }
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) w(i, i) *= 2.0;
 }
 
 }  // namespace coilsim::physics
