@@ -60,9 +60,10 @@ struct ContactParams {
   // sub-steps of h / n (1: it is not). In a dense pack the free motion can
   // spring the coil back by 0.6 mm in a 1 ms step, through the wires it
   // rests on, where the frames frozen at the free motion no longer hold and
-  // the passes cannot recover; over a tenth of the step it springs back far
-  // less. In the five-coil embolization 10 sub-steps took 72 of the first 73
-  // jammed steps through (4: 85 of 93).
+  // the passes cannot recover (traced); over a tenth of the step they do. In
+  // the five-coil embolization all 466 steps that jammed went through in 10
+  // sub-steps (before the passes ended on a stall: 122 of 123; with 4
+  // sub-steps, 85 of the first 93).
   int jam_substeps = 10;
   // Gauss-Seidel stopping test in scaled units (lengths in wire diameters):
   // 1e-3 d is 0.25 um for a 10 coil, 4 times below the projection tolerance

@@ -180,6 +180,7 @@ CatheterPose Between(const CatheterPose& a, const CatheterPose& b, double s) {
 
 StepStatus TakeSubsteps(const SimModel& model, const StepInput& input, int n, SimData* data) {
   SimData& d = *data;
+  n = std::max(n, 1);
   const CatheterPose tip_before = d.catheter.pose;
   d.substep_s = model.time_step_s / n;
   StepInput part = input;

@@ -235,14 +235,40 @@ ranges are the runs):
   - Cholesky of the 6 x 6 pivots written out in loops: slower than Eigen's (block solve 75 -> 109 us).
   - Inlining the point-segment distance: no difference measured.
 
+Fifth day (jams, and the free motion with contact forces):
+
+- **Jammed steps taken again in sub-steps.** Traced in the embolization (temporary output, not kept):
+  in a jammed step the free motion had carried the coil 0.56 to 0.67 mm into the coils it rests on,
+  more than two wire diameters. The main correction left 0.4 to 0.5 mm, and the passes wandered
+  between 0.2 and 4 mm. Undone and tried again from rest with the feed held, the same thing happened.
+  A jammed step is now taken again as 10 sub-steps of h/10, and a sub-step springs back far less.
+  `Substeps.AreStepsOfAFractionOfTheTimeStep` checks that the sub-steps are steps of h/10 in every
+  stage, against a model whose time step is h/10. With 10 sub-steps, 122 of the first 123 jammed steps
+  went through (with 4 sub-steps: 85 of the first 93), and the run deployed all five coils, where it had stopped at the
+  fourth. The passes also end after 10 in a row that do not improve on their best state. Of 141 jammed
+  steps traced, 102 had reached their best in their first 5 passes. A step that jams then costs
+  115-430 ms instead of 0.6-0.8 s. Steps with fewer than 11 passes are unchanged: sphere-3d (at most 9
+  passes a step) ends with the same CESR to the last digit.
+- **Tried and not kept: the last step's contact forces as loads in the free motion.** The idea: the
+  free motion carries them as constant loads, and the correction takes their displacement C L off
+  again. To first order the step is the same, but the contacts are detected, and their frames frozen,
+  where the coil really goes.
+  - With the passes' forces in the loads, the loads grew step after step in the embolization's second
+    coil: the loaded free motion went 5 mm, then 250 mm deep.
+  - With the main solve's forces alone, sphere-3d's passes fell from 2.00 to 0.49 a step. But its
+    contacts rose from 68 to 94 on average, Gauss-Seidel from 28 to 72 sweeps, and the solve from
+    0.33 to 2.8 ms. The median step went 1.63 -> 2.7 ms, and the embolization still jammed.
+
 What is left: at the median (about 60 contacts) the step is about 0.25 ms of free motion, then about
 equal shares of detection, passes, compliance and solve. The passes exist because the free motion
 carries the coil far from where the contacts leave it (above): surfaces it moved apart are no contacts
-of the main solve, and get a frictionless normal correction when the correction brings them back. The tail (150-280 contacts) is in the dense Gauss-Seidel (O(m^2) per sweep, up to
-about 120 sweeps) and the compliance (O(m^2) pairs). Reaching 1 ms would need:
-- a free motion that starts closer to where the contacts leave the coil (the last step's contact
-  forces as loads), so that fewer contacts are missed and fewer passes run;
-- for the tail, a solver whose sweep is not O(m^2).
+of the main solve, and get a frictionless normal correction when the correction brings them back. Carrying
+the contact forces into the free motion removes most passes but, measured, costs more in the solve than it
+saves. The tail (150-320 contacts) is in the dense Gauss-Seidel (O(m^2) per sweep, up to about 170
+sweeps) and the compliance (O(m^2) pairs, 7-10 ms a step at 270-320 contacts in the embolization's
+last coils). Reaching 1 ms, and 60 steps/s with 1000 beams, would need:
+- for the tail, a solver whose sweep is not O(m^2), and a compliance that is not gathered pair by pair;
+- fewer passes without more contacts.
 The five-coil embolization needs detached coils that move."""
 
 
@@ -341,6 +367,21 @@ def main():
                 f"{c_['p99']:.2f} | {1e3 / c_['mean']:.0f} | {1e3 / c_['ok_mean']:.0f} | {c_['contacts_median']:.0f} / {c_['contacts_max']} | "
                 f"{c_['obstacle_median']:.0f} | {c_['substepped']} | {c_['jammed']} | {c_['pen_max_um']:.1f} um |")
         add("")
+        if rows[0].get("passes_ms") not in (None, ""):
+            add("Where the time of the steps taken once goes, coil by coil (mean ms per step of each stage, "
+                "the timeline's stage columns; the contacts' mean with them):")
+            add("")
+            add("| coil | contacts (mean) | " + " | ".join(k.replace("_ms", "") for k, _ in STAGES) + " | step |")
+            add("|---|---|" + "---|" * len(STAGES) + "---|")
+            for coil in sorted({int(r["active_coil"]) for r in rows}):
+                once = [r for r in rows if int(r["active_coil"]) == coil and r.get("status", "ok") == "ok"
+                        and (r.get("substeps") or "0") == "0"]
+                if not once:
+                    continue
+                mean = lambda k: sum(float(r[k]) for r in once) / len(once)
+                add(f"| {coil} | {mean('contacts'):.0f} | " + " | ".join(f"{mean(k):.2f}" for k, _ in STAGES)
+                    + f" | {mean('step_time_ms'):.2f} |")
+            add("")
         result = load_json(os.path.join(bench, "embolization-7mm.result.json"))
         if result:
             dens = result.get("cumulative_packing_density") or []

@@ -322,8 +322,8 @@ class LiveLoop {
     const bool now_jammed = data_.counters.jammed_steps > jammed;
     if (now_jammed && !jammed_) {
       Notice(RejectReason::kSimulationRecovered,
-             "the coil is jammed: moving on would cross the wall or another coil; steps are undone until "
-             "the push stops or reverses");
+             "the coil is jammed: moving on would cross the wall or another coil, even in sub-steps; the "
+             "feed holds, and steps stop short, until the push stops or reverses");
     }
     jammed_ = now_jammed;
   }

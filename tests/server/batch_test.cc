@@ -22,6 +22,15 @@ json FreeCase() {
   })");
 }
 
+// Runs `c` with the gesture `gesture` (JSON text); a gesture that does not parse fails the test.
+json RunGesture(const Case& c, const char* gesture) {
+  BatchOptions options;
+  options.has_gesture = true;
+  std::string error;
+  EXPECT_TRUE(ParseGesture(json::parse(gesture), &options.gesture, &error)) << error;
+  return RunBatch(c, options);
+}
+
 TEST(CaseFile, ShippedCasesLoad) {
   DIR* dir = opendir(COILSIM_CASES_DIR);
   ASSERT_NE(dir, nullptr);
@@ -115,16 +124,12 @@ TEST(Batch, DeployedLengthFollowsTheGesture) {
   Case c;
   std::string error;
   ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
-  BatchOptions options;
-  options.has_gesture = true;
-  ASSERT_TRUE(ParseGesture(json::parse(R"({"commands": [
+  const json r = RunGesture(c, R"({"commands": [
       {"t_s": 0, "kind": "push", "speed_mm_per_s": 10},
       {"t_s": 2, "kind": "pause"},
       {"t_s": 3, "kind": "resume"},
       {"t_s": 3, "kind": "pull", "speed_mm_per_s": 4},
-      {"t_s": 4.5, "kind": "stop"}]})"),
-                           &options.gesture, &error));
-  const json r = RunBatch(c, options);
+      {"t_s": 4.5, "kind": "stop"}]})");
   EXPECT_EQ(r["status"], "ok");
   EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.014, 1e-9);
   EXPECT_NEAR(r["sim_time_s"].get<double>(), 4.5 + 0.2, 1e-9);
@@ -154,17 +159,13 @@ TEST(Batch, DetachResetAndUnfinishedRuns) {
   Case c;
   std::string error;
   ASSERT_TRUE(ParseCase(j, ".", &c, &error)) << error;
-  BatchOptions options;
-  options.has_gesture = true;
-  ASSERT_TRUE(ParseGesture(json::parse(R"({"commands": [
+  const json r = RunGesture(c, R"({"commands": [
       {"t_s": 0, "kind": "push", "speed_mm_per_s": 10},
       {"t_s": 0.5, "kind": "detach"},
       {"t_s": 1.0, "kind": "reset"},
       {"t_s": 1.0, "kind": "push", "speed_mm_per_s": 10},
       {"t_s": 1.5, "kind": "stop"},
-      {"t_s": 5.0, "kind": "pause"}]})"),
-                           &options.gesture, &error));
-  const json r = RunBatch(c, options);
+      {"t_s": 5.0, "kind": "pause"}]})");
   ASSERT_EQ(r["rejected_commands"].size(), 1u);
   EXPECT_NE(r["rejected_commands"][0].get<std::string>().find("fully deployed"), std::string::npos);
   EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.005, 1e-9);  // 0.5 s at 10 mm/s after the reset
@@ -183,16 +184,12 @@ TEST(Batch, JammedStepsAreTakenAgainInSubsteps) {
   std::string error;
   ASSERT_TRUE(LoadCase(std::string(COILSIM_CASES_DIR) + "/embolization-7mm.json", &c, &error)) << error;
   c.run.max_sim_time_s = 9.0;
-  BatchOptions options;
-  options.has_gesture = true;
-  ASSERT_TRUE(ParseGesture(json::parse(R"({"commands": [
+  const json r = RunGesture(c, R"({"commands": [
       {"t_s": 0, "kind": "push", "speed_mm_per_s": 20},
       {"t_s": 5.6, "kind": "detach"},
       {"t_s": 5.7, "kind": "next-coil"},
       {"t_s": 5.7, "kind": "push", "speed_mm_per_s": 20},
-      {"t_s": 9.0, "kind": "stop"}]})"),
-                           &options.gesture, &error));
-  const json r = RunBatch(c, options);
+      {"t_s": 9.0, "kind": "stop"}]})");
   EXPECT_EQ(r["rejected_commands"].size(), 0u);
   const int64_t substepped = r["counters"]["substepped_steps"].get<int64_t>();
   const int64_t jammed = r["counters"]["jammed_steps"].get<int64_t>();
