@@ -196,7 +196,8 @@ int Main(int argc, char** argv) {
     }
     const auto rate_start = Clock::now();
     std::vector<double> latencies_ms;
-    for (int k = 0; k < 60; ++k) {
+    // 300 samples: with 60, the p99 was the largest sample, a single scheduling delay.
+    for (int k = 0; k < 300; ++k) {
       double d0 = 0.0;
       {
         std::lock_guard<std::mutex> lock(mutex);
