@@ -50,8 +50,9 @@ struct ContactParams {
   // steps that went through after more than 10 passes, 22 of 440 had a run of
   // more than 10 that did not improve.
   int projection_stall_passes = 10;
-  // A step whose passes leave an overlap above this is undone (kJammed): the
-  // penetration budget (2 % of a 10 coil's diameter).
+  // A step whose passes leave an overlap above this jams (taken again in
+  // sub-steps; kJammed if one of them jams too): the penetration budget (2 %
+  // of a 10 coil's diameter).
   double jam_overlap_m = 5e-6;  // m
   // After a jam the feed holds (no further push; pulling back is allowed)
   // this long, so that the coil relaxes before it is pushed again.
@@ -61,9 +62,9 @@ struct ContactParams {
   // spring the coil back by 0.6 mm in a 1 ms step, through the wires it
   // rests on, where the frames frozen at the free motion no longer hold and
   // the passes cannot recover (traced); over a tenth of the step they do. In
-  // the five-coil embolization all 466 steps that jammed went through in 10
-  // sub-steps (before the passes ended on a stall: 122 of 123; with 4
-  // sub-steps, 85 of the first 93).
+  // the five-coil embolization every step that jammed went through in 10
+  // sub-steps (199 in docs/BENCHMARKS.md's run; before stalled passes ended
+  // early, 122 of 123; with 4 sub-steps, 85 of the first 93).
   int jam_substeps = 10;
   // Gauss-Seidel stopping test in scaled units (lengths in wire diameters):
   // 1e-3 d is 0.25 um for a 10 coil, 4 times below the projection tolerance

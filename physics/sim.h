@@ -52,8 +52,10 @@ struct CoilData {
 };
 
 // kJammed: the projection passes could not bring the overlap under
-// ContactParams::jam_overlap_m; the step is undone (the coil cannot move that
-// way without crossing the wall or another coil) and the catheter's feed with it.
+// ContactParams::jam_overlap_m, at h nor in the sub-steps it was taken again
+// in; the step ends at the state before the sub-step that jammed (the coil
+// cannot move that way without crossing the wall or another coil), with the
+// catheter's feed as it was there.
 enum class StepStatus { kOk, kFactorizationFailed, kNonFinite, kJammed };
 
 struct StepStats {
@@ -96,7 +98,7 @@ struct SimCounters {
   int64_t factorization_failures = 0;  // steps whose tangent was not positive definite
   int64_t non_finite_states = 0;       // steps that produced NaN or infinity
   int64_t recoveries = 0;              // failed steps undone (last good state restored)
-  int64_t jammed_steps = 0;            // steps undone because they left an overlap (StepStatus::kJammed)
+  int64_t jammed_steps = 0;            // steps that jammed in their sub-steps too (StepStatus::kJammed)
   int64_t substepped_steps = 0;        // steps that jammed and were taken again in sub-steps (ContactParams::jam_substeps)
   int64_t rejected_passes = 0;         // steps whose last projection passes were discarded for an earlier, better state
   int64_t line_searches = 0;           // steps whose increment had to be shortened

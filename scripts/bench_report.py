@@ -241,7 +241,7 @@ Fifth day (jams, and the free motion with contact forces):
   in a jammed step the free motion had carried the coil 0.56 to 0.67 mm into the coils it rests on,
   more than two wire diameters. The main correction left 0.4 to 0.5 mm, and the passes wandered
   between 0.2 and 4 mm. Undone and tried again from rest with the feed held, the same thing happened.
-  A jammed step is now taken again as 10 sub-steps of h/10, and a sub-step springs back far less.
+  A jammed step is now taken again as 10 sub-steps of h/10, in which the passes recover.
   `Substeps.AreStepsOfAFractionOfTheTimeStep` checks that the sub-steps are steps of h/10 in every
   stage, against a model whose time step is h/10. With 10 sub-steps, 122 of the first 123 jammed steps
   went through (with 4 sub-steps: 85 of the first 93), and the run deployed all five coils, where it had stopped at the
