@@ -39,6 +39,16 @@ class Reader {
     return v;
   }
 
+  // A whole number from lo to hi (`fallback` when absent).
+  int WholeNumber(const json& j, const char* key, const std::string& where, int fallback, int lo, int hi) {
+    const double v = Number(j, key, where, fallback);
+    if (ok() && !(v >= lo && v <= hi && v == std::floor(v))) {
+      Fail(where + "." + key + " must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+      return fallback;
+    }
+    return static_cast<int>(v);
+  }
+
   Vec3 Vector(const json& j, const char* key, const std::string& where, std::optional<Vec3> fallback) {
     if (!j.contains(key)) {
       if (!fallback) Fail(where + "." + key + " is required");
@@ -95,12 +105,8 @@ bool ParseCoil(Reader* r, const json& j, const std::string& where, physics::Coil
   spec.primary_diameter_m = 1e-3 * r->Number(j, "primary_diameter_mm", where, 0.254);
   spec.shape.pitch_m = 1e-3 * r->Number(j, "pitch_mm", where, spec.primary_diameter_m * 1e3);
   spec.shape.loop_turn_rad = r->Number(j, "loop_turn_deg", where, 2.4 * 180.0 / M_PI) * M_PI / 180.0;
-  const double elements = r->Number(j, "elements", where, 200.0);
-  if (!(elements == std::floor(elements) && elements >= 2 && elements <= 100000)) {
-    r->Fail(where + ".elements must be a whole number from 2 to 100000");
-    return false;
-  }
-  spec.shape.element_count = static_cast<int>(elements);
+  spec.shape.element_count = r->WholeNumber(j, "elements", where, 200, 2, 100000);
+  if (!r->ok()) return false;
   spec.young_modulus_pa = r->Number(j, "young_modulus_pa", where, spec.young_modulus_pa);
   spec.poisson_ratio = r->Number(j, "poisson_ratio", where, spec.poisson_ratio);
   spec.density_kg_per_m3 = r->Number(j, "density_kg_per_m3", where, spec.density_kg_per_m3);
@@ -195,21 +201,10 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   cp.solver.tolerance = r.Number(contact, "tolerance", "case.contact", cp.solver.tolerance);
   const double max_iterations = r.Number(contact, "max_iterations", "case.contact", cp.solver.max_iterations);
   const double max_contacts = r.Number(contact, "max_contacts", "case.contact", cp.max_contacts);
-  const double passes = r.Number(contact, "projection_passes", "case.contact", cp.projection_passes);
-  if (r.ok() && !(passes >= 0 && passes <= 100 && passes == std::floor(passes))) {
-    r.Fail("case.contact.projection_passes must be a whole number from 0 to 100");
-  }
-  cp.projection_passes = static_cast<int>(passes);
-  const double stall = r.Number(contact, "projection_stall_passes", "case.contact", cp.projection_stall_passes);
-  if (r.ok() && !(stall >= 1 && stall <= 100 && stall == std::floor(stall))) {
-    r.Fail("case.contact.projection_stall_passes must be a whole number from 1 to 100");
-  }
-  cp.projection_stall_passes = static_cast<int>(stall);
-  const double substeps = r.Number(contact, "jam_substeps", "case.contact", cp.jam_substeps);
-  if (r.ok() && !(substeps >= 1 && substeps <= 100 && substeps == std::floor(substeps))) {
-    r.Fail("case.contact.jam_substeps must be a whole number from 1 to 100");
-  }
-  cp.jam_substeps = static_cast<int>(substeps);
+  cp.projection_passes = r.WholeNumber(contact, "projection_passes", "case.contact", cp.projection_passes, 0, 100);
+  cp.projection_stall_passes =
+      r.WholeNumber(contact, "projection_stall_passes", "case.contact", cp.projection_stall_passes, 1, 100);
+  cp.jam_substeps = r.WholeNumber(contact, "jam_substeps", "case.contact", cp.jam_substeps, 1, 100);
   if (r.ok() && !(cp.alarm_distance_m > 0.0 && cp.wall_friction >= 0.0 && cp.self_friction >= 0.0 &&
                   cp.solver.tolerance > 0.0 && max_iterations >= 1 && max_iterations <= 1e6 && max_contacts >= 1 &&
                   max_contacts <= 5000)) {

@@ -83,7 +83,7 @@ TEST(Substeps, AreStepsOfAFractionOfTheTimeStep) {
 // deployment into a 5 mm sphere jams where the coil meets the wall, at h and
 // at h / 10. Each such step ends at the state before the sub-step that jammed,
 // at rest; the time goes on by h, the feed holds, and both are counted.
-TEST(Substeps, AStepThatJamsInItsSubstepsTooEndsAtAGoodState) {
+TEST(Substeps, AStepThatJamsInItsSubstepsTooStopsThereAtRest) {
   SimModel model = CoilInWall(RestShapeKind::kHelical, 0.04, 80, 2.5e-3, BumpySphere(2.5e-3, 3, 0.05, 7));
   model.contact.projection_passes = 0;
   SimData data;
