@@ -63,6 +63,7 @@ struct StepStats {
   int free_nodes = 0;             // 1
   int line_search_halvings = 0;   // 1, times the free-motion increment was halved this step
   int substeps = 0;               // 1, sub-steps the step was taken again in after it jammed (0: none)
+  bool contact_overflow = false;  // an attempt of the step found more contacts than storage (deepest kept)
   StepStatus status = StepStatus::kOk;
 };
 
@@ -95,17 +96,20 @@ struct StepTimings {
 };
 
 struct SimCounters {
-  int64_t factorization_failures = 0;  // steps whose tangent was not positive definite
-  int64_t non_finite_states = 0;       // steps that produced NaN or infinity
-  int64_t recoveries = 0;              // failed steps undone (last good state restored)
+  // The first four and rejected_passes / line_searches count attempts: a
+  // step taken again in sub-steps adds those of its first attempt and of
+  // each sub-step. The others count each step once (Step).
+  int64_t factorization_failures = 0;  // attempts whose tangent was not positive definite
+  int64_t non_finite_states = 0;       // attempts that produced NaN or infinity
+  int64_t recoveries = 0;              // failed attempts undone (last good state restored)
   int64_t jammed_steps = 0;            // steps that jammed in their sub-steps too (StepStatus::kJammed)
   int64_t substepped_steps = 0;        // steps that jammed and were taken again in sub-steps (ContactParams::jam_substeps)
-  int64_t rejected_passes = 0;         // steps whose last projection passes were discarded for an earlier, better state
-  int64_t line_searches = 0;           // steps whose increment had to be shortened
+  int64_t rejected_passes = 0;         // attempts whose last projection passes were discarded for an earlier, better state
+  int64_t line_searches = 0;           // attempts whose increment had to be shortened
   int64_t contact_not_converged = 0;   // steps whose contact solve stopped at max iterations
   int64_t contact_overflows = 0;       // steps with more contacts than storage (deepest kept)
-  int64_t stick_contact_steps = 0;     // sum over steps of contacts sticking
-  int64_t slip_contact_steps = 0;      // sum over steps of contacts sliding
+  int64_t stick_contact_steps = 0;     // sum over steps of the main solve's contacts sticking (the timeline's column)
+  int64_t slip_contact_steps = 0;      // sum over steps of the main solve's contacts sliding
 };
 
 struct SimData {

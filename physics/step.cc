@@ -146,12 +146,7 @@ StepStatus TakeStep(const SimModel& model, const StepInput& input, SimData* data
     d.contact_stats.projection_passes = passes;
     d.contact_stats.max_overlap_after_passes_m = worst;
     if (worst > model.contact.jam_overlap_m) status = StepStatus::kJammed;
-    if (d.contact_overflow > 0) ++d.counters.contact_overflows;
-    if (d.contact_stats.count > 0 && d.contact_stats.solver_status != ContactSolverStatus::kConverged) {
-      ++d.counters.contact_not_converged;
-    }
-    d.counters.stick_contact_steps += d.contact_stats.sticking;
-    d.counters.slip_contact_steps += d.contact_stats.sliding;
+    if (d.contact_overflow > 0) d.stats.contact_overflow = true;
   }
   if (status == StepStatus::kOk && !IsFinite(coil)) status = StepStatus::kNonFinite;
   if (status != StepStatus::kOk) {
@@ -198,6 +193,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   SimData& d = *data;
   d.timings = StepTimings{};
   d.stats.substeps = 0;
+  d.stats.contact_overflow = false;
   d.substep_s = model.time_step_s;
   StepStatus status = TakeStep(model, input, data);
   const int n = model.contact.jam_substeps;
@@ -211,6 +207,14 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
     ++d.counters.jammed_steps;
     d.feed_hold_steps = std::max(1, static_cast<int>(std::lround(model.contact.jam_hold_s / model.time_step_s)));
   }
+  // Once per step, from the contacts the step reports (its last sub-step
+  // when it was taken again), so that the timeline's rows sum to them: a
+  // failed attempt and each sub-step are not counted on their own.
+  const ContactStepStats& cs = d.contact_stats;
+  if (cs.count > 0 && cs.solver_status != ContactSolverStatus::kConverged) ++d.counters.contact_not_converged;
+  if (d.stats.contact_overflow) ++d.counters.contact_overflows;
+  d.counters.stick_contact_steps += cs.sticking;
+  d.counters.slip_contact_steps += cs.sliding;
   d.stats.status = status;
   ++d.step;
   d.time_s = static_cast<double>(d.step) * model.time_step_s;  // no drift from summing h

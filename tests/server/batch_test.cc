@@ -2,10 +2,15 @@
 
 #include <dirent.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
-
+#include <cstdio>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -23,8 +28,9 @@ json FreeCase() {
 }
 
 // Runs `c` with the gesture `gesture` (JSON text); a gesture that does not parse fails the test.
-json RunGesture(const Case& c, const char* gesture) {
+json RunGesture(const Case& c, const char* gesture, const std::string& timeline_path = "") {
   BatchOptions options;
+  options.timeline_path = timeline_path;
   options.has_gesture = true;
   std::string error;
   EXPECT_TRUE(ParseGesture(json::parse(gesture), &options.gesture, &error)) << error;
@@ -184,12 +190,14 @@ TEST(Batch, JammedStepsAreTakenAgainInSubsteps) {
   std::string error;
   ASSERT_TRUE(LoadCase(std::string(COILSIM_CASES_DIR) + "/embolization-7mm.json", &c, &error)) << error;
   c.run.max_sim_time_s = 9.0;
+  const std::string timeline = ::testing::TempDir() + "coilsim_batch_substeps_" + std::to_string(getpid()) + ".csv";
   const json r = RunGesture(c, R"({"commands": [
       {"t_s": 0, "kind": "push", "speed_mm_per_s": 20},
       {"t_s": 5.6, "kind": "detach"},
       {"t_s": 5.7, "kind": "next-coil"},
       {"t_s": 5.7, "kind": "push", "speed_mm_per_s": 20},
-      {"t_s": 9.0, "kind": "stop"}]})");
+      {"t_s": 9.0, "kind": "stop"}]})",
+                            timeline);
   EXPECT_EQ(r["rejected_commands"].size(), 0u);
   const int64_t substepped = r["counters"]["substepped_steps"].get<int64_t>();
   const int64_t jammed = r["counters"]["jammed_steps"].get<int64_t>();
@@ -198,6 +206,35 @@ TEST(Batch, JammedStepsAreTakenAgainInSubsteps) {
   EXPECT_EQ(r["counters"]["recoveries"], 0);
   EXPECT_LT(r["max_wall_penetration_m"].get<double>(), 5e-6);
   EXPECT_LT(r["max_self_penetration_m"].get<double>(), 5e-6);
+  // The counters of the contacts count each step once, as its timeline row
+  // reports it: a failed attempt and the sub-steps are not added on their own.
+  std::ifstream in(timeline);
+  ASSERT_TRUE(in) << timeline;
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  std::vector<std::string> header;
+  for (std::stringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
+  auto column = [&](const std::string& name) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(at, header.end()) << name;
+    return at - header.begin();
+  };
+  const auto sticking = column("sticking"), sliding = column("sliding"), substeps = column("substeps");
+  int64_t stick = 0, slip = 0, rows_substepped = 0, rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream row(line); std::getline(row, line, ',');) cells.push_back(line);
+    ASSERT_EQ(cells.size(), header.size());
+    stick += std::stoll(cells[sticking]);
+    slip += std::stoll(cells[sliding]);
+    rows_substepped += std::stoll(cells[substeps]) > 0 ? 1 : 0;
+    ++rows;
+  }
+  std::remove(timeline.c_str());
+  EXPECT_EQ(rows, r["steps"].get<int64_t>());
+  EXPECT_EQ(rows_substepped, substepped);
+  EXPECT_EQ(r["stick_contact_steps"].get<int64_t>(), stick);
+  EXPECT_EQ(r["slip_contact_steps"].get<int64_t>(), slip);
 }
 
 // A coil pushed into a closed 6 mm sphere meets the wall after about 4 mm
