@@ -72,14 +72,19 @@ using test_walls::CoilInWall;
 // Counted step by step over 400 steps of a deployment into a bumpy sphere,
 // with wall and coil-coil contacts and projection passes, after 400 steps
 // of warm-up.
-TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
-  const SimModel model = CoilInWall(RestShapeKind::kThreeD, 30e-3, 60, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
-  ASSERT_TRUE(model.wall);
+struct Tally {
+  long elsewhere = 0;  // allocations in steps where no segment left the catheter
+  int release_steps = 0, contact_steps = 0, pass_steps = 0, substepped_steps = 0, jammed_steps = 0;
+};
+
+// 400 steps of warm-up, then 400 steps counted one by one.
+Tally CountAllocations(const SimModel& model) {
+  Tally t;
   CatheterPose tip;
   tip.tip_position_m = Vec3(0.0, 0.0, -1.5e-3);
   SimData data;
   std::string error;
-  ASSERT_TRUE(MakeSimData(model, tip, &data, &error)) << error;
+  EXPECT_TRUE(MakeSimData(model, tip, &data, &error)) << error;
   StepInput input;
   input.tip_pose = tip;
   input.push_speed_m_per_s = 30e-3;
@@ -90,8 +95,6 @@ TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
     for (size_t k = 0; k + 1 < held.size(); ++k) count += !(held[k] && held[k + 1]);
     return count;
   };
-  int contact_steps = 0, pass_steps = 0, release_steps = 0;
-  long elsewhere = 0;
   for (int step = 0; step < 400; ++step) {
     const int before = free_segments();
     allocations = 0;
@@ -99,15 +102,40 @@ TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
     Step(model, input, &data);
     counting = false;
     const bool released = free_segments() > before;
-    release_steps += released;
-    if (!released) elsewhere += allocations.load();
-    contact_steps += data.contact_stats.count > 0;
-    pass_steps += data.contact_stats.projection_passes > 0;
+    t.release_steps += released;
+    if (!released) t.elsewhere += allocations.load();
+    t.contact_steps += data.contact_stats.count > 0;
+    t.pass_steps += data.contact_stats.projection_passes > 0;
+    t.substepped_steps += data.stats.substeps > 0;
+    t.jammed_steps += data.stats.status == StepStatus::kJammed;
   }
-  EXPECT_EQ(elsewhere, 0);
-  EXPECT_GT(release_steps, 10);
-  EXPECT_GT(contact_steps, 300);
-  EXPECT_GT(pass_steps, 10);
+  return t;
+}
+
+SimModel BumpyDeployment() {
+  return CoilInWall(RestShapeKind::kThreeD, 30e-3, 60, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
+}
+
+TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
+  const SimModel model = BumpyDeployment();
+  ASSERT_TRUE(model.wall);
+  const Tally t = CountAllocations(model);
+  EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_GT(t.release_steps, 10);
+  EXPECT_GT(t.contact_steps, 300);
+  EXPECT_GT(t.pass_steps, 10);
+}
+
+// The same where steps jam and are taken again in sub-steps: a jam is
+// declared above 0.3 um of overlap, below the passes' 1 um tolerance, so
+// that many steps jam (some in their sub-steps too, and are undone).
+TEST(Step, NoAllocationInStepsTakenAgainInSubsteps) {
+  SimModel model = BumpyDeployment();
+  model.contact.jam_overlap_m = 0.3e-6;
+  const Tally t = CountAllocations(model);
+  EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_GT(t.substepped_steps, 10);
+  EXPECT_GT(t.jammed_steps, 0);
 }
 
 }  // namespace
