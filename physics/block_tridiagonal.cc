@@ -1,5 +1,7 @@
 #include "physics/block_tridiagonal.h"
 
+#include <algorithm>
+
 namespace coilsim::physics {
 
 void BlockTridiagonal::Resize(int block_count) {
@@ -62,6 +64,19 @@ void BlockTridiagonal::SolveColumns(Eigen::Ref<Eigen::MatrixXd> x) const {
   for (int i = n - 1; i >= 0; --i) {
     pivot_[i].solveInPlace(x.middleRows<6>(6 * i));
     if (i + 1 < n) x.middleRows<6>(6 * i).noalias() -= gain_[i] * x.middleRows<6>(6 * i + 6);
+  }
+}
+
+void BlockTridiagonal::SolveColumns(Eigen::Matrix<double, Eigen::Dynamic, 3>* b, int first) const {
+  const int n = block_count();
+  auto& x = *b;
+  for (int i = std::max(first, 0) + 1; i < n; ++i) {
+    x.middleRows<6>(6 * i).noalias() -= gain_[i - 1].transpose() * x.middleRows<6>(6 * i - 6);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    Eigen::Matrix<double, 6, 3> yi = pivot_[i].solve(Eigen::Matrix<double, 6, 3>(x.middleRows<6>(6 * i)));
+    if (i + 1 < n) yi.noalias() -= gain_[i] * x.middleRows<6>(6 * i + 6);
+    x.middleRows<6>(6 * i) = yi;
   }
 }
 

@@ -36,6 +36,9 @@ class BlockTridiagonal {
   void Solve(Eigen::VectorXd* b) const;
   // The same for several right-hand sides at once (6 * block_count rows).
   void SolveColumns(Eigen::Ref<Eigen::MatrixXd> b) const;
+  // Three right-hand sides whose blocks before `first` are zero (fixed-size
+  // block products).
+  void SolveColumns(Eigen::Matrix<double, Eigen::Dynamic, 3>* b, int first = 0) const;
 
   // After Factorize(): the diagonal blocks of A^-1 (`c` resized to
   // block_count), O(n): C_{n-1} = S_{n-1}^-1, C_i = S_i^-1 + G_i C_{i+1} G_i^T.

@@ -29,8 +29,15 @@ struct Contact {
   Vec3 slip_m = Vec3::Zero();  // m, relative displacement of the contact points during the free motion
 };
 
+// How the main solve forms W (contact_response.cc): whole (H C H^T for
+// every pair), or by parts (every diagonal block, and a block column only
+// where the solver asks for it), or whichever its cost model expects to be
+// cheaper (kAuto). The answer is the same to round-off.
+enum class ComplianceForm { kAuto, kWhole, kByParts };
+
 struct ContactParams {
   bool enabled = true;
+  ComplianceForm compliance_form = ComplianceForm::kAuto;
   double alarm_distance_m = 50e-6;  // m, surfaces closer than this become contacts
   double wall_friction = 0.3;       // 1, Coulomb mu against the wall
   double self_friction = 0.2;       // 1, Coulomb mu between coil segments

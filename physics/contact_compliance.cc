@@ -13,6 +13,72 @@ void ContactSpaceCompliance::Resize(int node_count, int max_contacts) {
   contact_of_slot_.clear();
   contact_of_slot_.reserve(max_contacts);
   carried_.setZero(3 * max_contacts, 6);
+  by_contact_.reserve(4 * static_cast<size_t>(max_contacts));
+  contact_start_.reserve(static_cast<size_t>(max_contacts) + 1);
+  loads_.setZero(6 * static_cast<Eigen::Index>(node_count), 3);
+}
+
+void ContactSpaceCompliance::GroupEntries(int m) {
+  contact_start_.assign(static_cast<size_t>(m) + 1, 0);
+  for (const Entry& e : entries_) ++contact_start_[e.contact + 1];
+  for (int c = 0; c < m; ++c) contact_start_[c + 1] += contact_start_[c];
+  by_contact_.resize(entries_.size());
+  std::vector<int>& fill = slot_of_contact_;  // as a cursor per contact (Compute sets it afresh)
+  for (int c = 0; c < m; ++c) fill[c] = contact_start_[c];
+  for (const Entry& e : entries_) by_contact_[fill[e.contact]++] = e;
+  for (int c = 0; c < m; ++c) {  // at most 4 entries: insertion sort by node
+    for (int i = contact_start_[c] + 1; i < contact_start_[c + 1]; ++i) {
+      for (int k = i; k > contact_start_[c] && by_contact_[k - 1].node > by_contact_[k].node; --k) {
+        std::swap(by_contact_[k - 1], by_contact_[k]);
+      }
+    }
+  }
+}
+
+Eigen::Matrix3d ContactSpaceCompliance::DiagonalBlock(const BlockTridiagonal& system,
+                                                      const std::vector<Eigen::Matrix3d>& frames, int contact) const {
+  // W_cc = sum_i r_i C_ii r_i^T + T + T^T, T = sum_{i < j} r_i C_{n_i n_j} r_j^T
+  // (entries in node order), C_{n_i n_j} = (-G_{n_i}) ... (-G_{n_j - 1}) C_jj.
+  Eigen::Matrix<double, 3, 6> z = Eigen::Matrix<double, 3, 6>::Zero();  // earlier entries carried to the node
+  Eigen::Matrix3d own = Eigen::Matrix3d::Zero(), cross = Eigen::Matrix3d::Zero();
+  const int begin = contact_start_[contact], end = contact_start_[contact + 1];
+  if (begin == end) return own;
+  int at = by_contact_[begin].node;
+  for (int i = begin; i < end; ++i) {
+    const Entry& e = by_contact_[i];
+    for (; at < e.node; ++at) {
+      const Eigen::Matrix<double, 3, 6> row = z;
+      z.noalias() = -(row * system.gain(at));
+    }
+    const Eigen::Matrix3d r = e.weight * frames[contact];
+    const Eigen::Matrix<double, 6, 3> y = inverse_diagonal_[e.node].leftCols<3>() * r.transpose();
+    cross.noalias() += z * y;
+    own.noalias() += r * y.topRows<3>();
+    z.leftCols<3>() += r;
+  }
+  return own + cross + cross.transpose();
+}
+
+void ContactSpaceCompliance::Column(const BlockTridiagonal& system, const std::vector<Eigen::Matrix3d>& frames, int m,
+                                    int contact, Eigen::Ref<Eigen::MatrixXd> column) {
+  assert(column.rows() == 3 * m && column.cols() == 3);
+  loads_.setZero();
+  const int begin = contact_start_[contact], end = contact_start_[contact + 1];
+  column.setZero();
+  if (begin == end) return;
+  for (int i = begin; i < end; ++i) {
+    const Entry& e = by_contact_[i];
+    loads_.middleRows<3>(6 * e.node) += e.weight * frames[contact].transpose();  // H_c^T
+  }
+  system.SolveColumns(&loads_, by_contact_[begin].node);  // X_c = C H_c^T
+  for (int a = 0; a < m; ++a) {
+    Eigen::Matrix3d block = Eigen::Matrix3d::Zero();
+    for (int i = contact_start_[a]; i < contact_start_[a + 1]; ++i) {
+      const Entry& e = by_contact_[i];
+      block.noalias() += e.weight * frames[a] * loads_.middleRows<3>(6 * e.node);
+    }
+    column.middleRows<3>(3 * a) = block;
+  }
 }
 
 void ContactSpaceCompliance::Update(const BlockTridiagonal& system) { system.InverseDiagonal(&inverse_diagonal_); }

@@ -58,6 +58,17 @@ class ContactSpaceCompliance {
   void Compute(const BlockTridiagonal& system, int k, const std::vector<Eigen::Matrix3d>& frames, int m,
                Eigen::Ref<Eigen::MatrixXd> w);
 
+  // W by parts (k = 3), for a solver that asks for few of its columns
+  // (ComplianceColumns): after the entries are added, GroupEntries(m); then
+  // any contact's diagonal block, its row carried along the chain between
+  // its own nodes (O(nodes spanned)), and any block column, one solve of
+  // the chain with the contact's loads (O(N + entries)). Neither allocates.
+  void GroupEntries(int m);
+  Eigen::Matrix3d DiagonalBlock(const BlockTridiagonal& system, const std::vector<Eigen::Matrix3d>& frames,
+                                int contact) const;
+  void Column(const BlockTridiagonal& system, const std::vector<Eigen::Matrix3d>& frames, int m, int contact,
+              Eigen::Ref<Eigen::MatrixXd> column);
+
  private:
   struct Entry {
     int node;
@@ -70,6 +81,9 @@ class ContactSpaceCompliance {
 
   std::vector<Mat6> inverse_diagonal_;  // C_jj
   std::vector<Entry> entries_;
+  std::vector<Entry> by_contact_;        // entries_ grouped by contact (GroupEntries), by node within a contact
+  std::vector<int> contact_start_;       // contact c's entries: by_contact_[contact_start_[c] .. contact_start_[c + 1])
+  Eigen::Matrix<double, Eigen::Dynamic, 3> loads_;  // 6N x 3, Column's right-hand sides and solution
   std::vector<int> slot_of_contact_;    // row block of a contact in carried_, -1: not yet reached
   std::vector<int> contact_of_slot_;
   // (3 max_contacts) x 6, row-major: the rows Z_a, K per slot, each slot's

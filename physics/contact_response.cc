@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "physics/collision.h"
 #include "physics/geometry.h"
@@ -54,9 +55,9 @@ void CountKinds(const std::vector<Contact>& contacts, ContactStepStats* stats) {
   }
 }
 
-// The step's compliance in contact space, W_coil = H C H^T (k = 3: frame
-// rows [n t s]; k = 1: normals), for d.contacts; held nodes have none.
-void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
+// H's entries and the contact frames for d.contacts (held nodes have none),
+// and the diagonal blocks of C for the step's factors.
+void CoilEntries(SimData* data) {
   SimData& d = *data;
   const CoilData& coil = d.coils[d.active_coil];
   if (!d.compliance_current) {
@@ -74,8 +75,110 @@ void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
       if (!coil.held[nodes[i].node]) d.compliance.AddEntry(a, nodes[i].node, nodes[i].weight);
     }
   }
-  d.compliance.Compute(d.system, k, d.contact_frames, m, w);
 }
+
+// The step's compliance in contact space, W_coil = H C H^T (k = 3: frame
+// rows [n t s]; k = 1: normals), for d.contacts.
+void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
+  SimData& d = *data;
+  CoilEntries(data);
+  d.compliance.Compute(d.system, k, d.contact_frames, static_cast<int>(d.contacts.size()), w);
+}
+
+// The same contact in the last step (same kind and segments; of a line
+// contact's two, the one nearest along the segment): its index in
+// d.previous_contacts, -1: none.
+int PreviousMatch(const SimData& d, const Contact& ca) {
+  int match = -1;
+  for (size_t p = 0; p < d.previous_contacts.size(); ++p) {
+    const Contact& cp = d.previous_contacts[p];
+    if (cp.kind != ca.kind || cp.element != ca.element || cp.other_element != ca.other_element ||
+        cp.other_coil != ca.other_coil) {
+      continue;
+    }
+    if (match < 0 || std::abs(cp.xi - ca.xi) < std::abs(d.previous_contacts[match].xi - ca.xi)) {
+      match = static_cast<int>(p);
+    }
+  }
+  return match;
+}
+
+// Whether the main solve forms W by parts (every diagonal block, and a
+// block column only where the solver asks for it: a contact whose force is
+// not zero) rather than whole. Measured on the sphere-3d deployment with
+// either form throughout (docs/BENCHMARKS.md): W whole costs about 60 ns per
+// contact pair (m^2), a column about 45 us on the 201-node chain (one solve
+// of it: 0.22 us a node); the columns asked for are about those of the
+// contacts that carried a force in the last step (`warm`), taken here twice
+// over, plus a few new ones. Most contacts within the alarm distance carry
+// none (5 % of 400 in the five-coil embolization's last coil, 30 % in the
+// sphere-3d deployment), so the columns pay where m is large.
+bool FormByParts(int m, int warm, int nodes) {
+  constexpr double kWholePerPairS = 60e-9;  // s
+  constexpr double kColumnPerNodeS = 0.22e-6;  // s
+  const double columns = 2.0 * warm + 8.0;
+  return columns * kColumnPerNodeS * nodes < kWholePerPairS * m * m;
+}
+
+// W = H C H^T + W_wall by parts, scaled by 1 / scale, the columns kept in
+// the storage of the dense W (d.contact_w) in the order they are asked for.
+class ColumnsOnDemand : public ComplianceColumns {
+ public:
+  ColumnsOnDemand(const SimModel& model, SimData* data, int m) : d_(*data), m_(m) {
+    const CoilData& coil = d_.coils[d_.active_coil];
+    d_.compliance.GroupEntries(m);
+    wall_ = model.wall ? &model.wall->compliance() : nullptr;
+    double trace = 0.0;
+    for (int a = 0; a < m; ++a) {
+      Mat3 block = d_.compliance.DiagonalBlock(d_.system, d_.contact_frames, a);
+      const Contact& ca = d_.contacts[a];
+      if (wall_ != nullptr && ca.kind == ContactKind::kWall) {
+        const Vec3 pa = ContactPoint(coil.pose, ca);
+        block += WallKernel(*wall_, pa, pa) * Mat3::Identity();  // F F^T = I
+      }
+      d_.contact_diagonal[a] = block;
+      d_.contact_column_slot[a] = -1;
+      trace += block.trace();
+    }
+    scale_ = trace / (3.0 * m);
+    for (int a = 0; a < m; ++a) d_.contact_diagonal[a] /= scale_;
+  }
+  double scale() const { return scale_; }
+  int columns_formed() const { return slots_; }
+
+  Mat3 Diagonal(int c) override { return d_.contact_diagonal[c]; }
+  const double* Column(int c, Eigen::Index* stride) override {
+    auto& storage = d_.contact_w;
+    *stride = storage.outerStride();
+    int& slot = d_.contact_column_slot[c];
+    if (slot < 0) {
+      slot = slots_++;
+      auto column = storage.block(0, 3 * slot, 3 * m_, 3);
+      d_.compliance.Column(d_.system, d_.contact_frames, m_, c, column);
+      const Contact& cc = d_.contacts[c];
+      if (wall_ != nullptr && cc.kind == ContactKind::kWall) {
+        const CoilData& coil = d_.coils[d_.active_coil];
+        const Vec3 pc = ContactPoint(coil.pose, cc);
+        const Mat3& fc = d_.contact_frames[c];
+        for (int b = 0; b < m_; ++b) {
+          const Contact& cb = d_.contacts[b];
+          if (cb.kind != ContactKind::kWall) continue;
+          column.block<3, 3>(3 * b, 0) +=
+              WallKernel(*wall_, ContactPoint(coil.pose, cb), pc) * d_.contact_frames[b] * fc.transpose();
+        }
+      }
+      column /= scale_;
+    }
+    return storage.data() + 3 * slot * storage.outerStride();
+  }
+
+ private:
+  SimData& d_;
+  const WallCompliance* wall_ = nullptr;
+  int m_ = 0;
+  int slots_ = 0;
+  double scale_ = 1.0;
+};
 
 // Applies the correction dq = C H^T f (one solve with the step's factorised
 // matrix; f(a) = `force_of(a)`, N, the force contact a's element receives, in
@@ -226,56 +329,65 @@ void ContactResponse(const SimModel& model, SimData* data) {
   auto w = d.contact_w.topLeftCorner(3 * m, 3 * m);
   auto q = d.contact_q.head(3 * m);
   auto mu = d.contact_mu.head(m);
-  CoilCompliance(data, 3, w);
-  const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
+  // The warm start (below): the force of the same contact in the last step.
+  int warm = 0;  // contacts with one
+  for (int a = 0; a < m; ++a) {
+    d.contact_match[a] = PreviousMatch(d, d.contacts[a]);
+    warm += d.contact_match[a] >= 0 && d.previous_forces_n[d.contact_match[a]].squaredNorm() > 0.0;
+  }
+  const ComplianceForm form = model.contact.compliance_form;
+  const bool by_parts = form == ComplianceForm::kByParts || (form == ComplianceForm::kAuto && FormByParts(m, warm, cm.node_count));
   for (int a = 0; a < m; ++a) {
     const Contact& ca = d.contacts[a];
-    const Mat3& fa = d.contact_frames[a];
-    if (wall != nullptr && ca.kind == ContactKind::kWall) {
-      const Vec3 pa = ContactPoint(coil.pose, ca);
-      for (int b = 0; b < m; ++b) {
-        const Contact& cb = d.contacts[b];
-        if (cb.kind != ContactKind::kWall) continue;
-        w.block<3, 3>(3 * a, 3 * b) += WallKernel(*wall, pa, ContactPoint(coil.pose, cb)) * fa * FrameRows(cb).transpose();
-      }
-    }
     q.segment<3>(3 * a) = Vec3(ca.gap_m, ca.tangent1.dot(ca.slip_m), ca.tangent2.dot(ca.slip_m));
     mu[a] = ca.kind == ContactKind::kWall ? model.contact.wall_friction : model.contact.self_friction;
+  }
+  std::optional<ColumnsOnDemand> columns;
+  double compliance_scale = 0.0;
+  if (by_parts) {
+    CoilEntries(data);
+    columns.emplace(model, data, m);
+    compliance_scale = columns->scale();
+  } else {
+    CoilCompliance(data, 3, w);
+    const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
+    for (int a = 0; a < m; ++a) {
+      const Contact& ca = d.contacts[a];
+      const Mat3& fa = d.contact_frames[a];
+      if (wall != nullptr && ca.kind == ContactKind::kWall) {
+        const Vec3 pa = ContactPoint(coil.pose, ca);
+        for (int b = 0; b < m; ++b) {
+          const Contact& cb = d.contacts[b];
+          if (cb.kind != ContactKind::kWall) continue;
+          w.block<3, 3>(3 * a, 3 * b) += WallKernel(*wall, pa, ContactPoint(coil.pose, cb)) * fa * FrameRows(cb).transpose();
+        }
+      }
+    }
+    compliance_scale = w.diagonal().mean();
   }
 
   // Scaled units: lengths by d, forces by d / mean(diag W).
   const double length_scale = cm.spec.primary_diameter_m;
-  const double compliance_scale = w.diagonal().mean();
   if (!(compliance_scale > 0.0 && std::isfinite(compliance_scale))) return;  // nothing can move (held_point, collision.cc)
   const double force_scale = length_scale / compliance_scale;
-  w /= compliance_scale;
+  if (!by_parts) w /= compliance_scale;
   q /= length_scale;
   auto r = d.contact_r.head(3 * m);
   auto u = d.contact_u.head(3 * m);
-  // Warm start: the force of the same contact in the last step (same kind
-  // and segments; of a line contact's two, the one nearest along the
-  // segment), projected on this step's frame.
+  // Warm start, projected on this step's frame.
   r.setZero();
   for (int a = 0; a < m; ++a) {
     const Contact& ca = d.contacts[a];
-    int match = -1;
-    for (size_t p = 0; p < d.previous_contacts.size(); ++p) {
-      const Contact& cp = d.previous_contacts[p];
-      if (cp.kind != ca.kind || cp.element != ca.element || cp.other_element != ca.other_element ||
-          cp.other_coil != ca.other_coil) {
-        continue;
-      }
-      if (match < 0 || std::abs(cp.xi - ca.xi) < std::abs(d.previous_contacts[match].xi - ca.xi)) {
-        match = static_cast<int>(p);
-      }
-    }
+    const int match = d.contact_match[a];
     if (match < 0) continue;
     r.segment<3>(3 * a) = FrameRows(ca) * d.previous_forces_n[match] / force_scale;
     r[3 * a] = std::max(r[3 * a], 0.0);
     r.segment<3>(3 * a) = ProjectOntoCone(r.segment<3>(3 * a), mu[a]);
   }
   const double compliance_s = clock.Lap();
-  const ContactSolverStats solve = SolveContacts(w, q, mu, model.contact.solver, r, u);
+  const ContactSolverStats solve = by_parts ? SolveContacts(*columns, q, mu, model.contact.solver, r, u)
+                                            : SolveContacts(w, q, mu, model.contact.solver, r, u);
+  stats.w_columns = by_parts ? columns->columns_formed() : m;
   const double solve_s = clock.Lap();
   stats.iterations = solve.iterations;
   stats.residual = solve.residual;
@@ -283,7 +395,6 @@ void ContactResponse(const SimModel& model, SimData* data) {
   stats.sticking = solve.sticking;
   stats.sliding = solve.sliding;
   r *= force_scale;
-  w *= compliance_scale;  // back to m/N for the indentation below
   q *= length_scale;
   {  // the main solve's forces warm-start the next step
     d.previous_contacts.assign(d.contacts.begin(), d.contacts.end());  // within capacity: no allocation

@@ -189,24 +189,78 @@ ContactSolverStats SolveContacts(const LocalContactProblem& problem, const Conta
   return SolveContacts(problem.w, problem.q, problem.mu, params, *r, *u);
 }
 
+namespace {
+
+// A dense W as columns.
+class DenseColumns : public ComplianceColumns {
+ public:
+  explicit DenseColumns(const Eigen::Ref<const Eigen::MatrixXd>& w) : w_(w) {}
+  void Displacements(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& r,
+                     Eigen::Ref<Eigen::VectorXd> u) override {
+    u.noalias() = w_ * r;
+    u += q;
+  }
+  Eigen::Matrix3d Diagonal(int c) override { return w_.block<3, 3>(3 * c, 3 * c); }
+  const double* Column(int c, Eigen::Index* stride) override {
+    *stride = w_.outerStride();
+    return w_.data() + 3 * c * w_.outerStride();
+  }
+
+ private:
+  const Eigen::Ref<const Eigen::MatrixXd>& w_;
+};
+
+using ColumnView = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>, 0, Eigen::OuterStride<>>;
+
+ColumnView ColumnOf(ComplianceColumns& w, int c, Eigen::Index rows) {
+  Eigen::Index stride = 0;
+  const double* data = w.Column(c, &stride);
+  return ColumnView(data, rows, 3, Eigen::OuterStride<>(stride));
+}
+
+}  // namespace
+
+void ComplianceColumns::Displacements(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                      const Eigen::Ref<const Eigen::VectorXd>& r, Eigen::Ref<Eigen::VectorXd> u) {
+  u = q;
+  const Eigen::Index m = r.size() / 3;
+  for (Eigen::Index c = 0; c < m; ++c) {
+    const V3 rc = r.segment<3>(3 * c);
+    if (rc.squaredNorm() > 0.0) u.noalias() += ColumnOf(*this, static_cast<int>(c), 3 * m) * rc;
+  }
+}
+
 ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u) {
+  DenseColumns columns(w);
+  return SolveContacts(columns, q, mu, params, r, u);
+}
+
+ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
                                  Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u) {
   const Eigen::Index m = mu.size();
   if (!r.allFinite()) r.setZero();
-  u.noalias() = w * r;
-  u += q;
   ContactSolverStats stats;
-  // The diagonal blocks' factors, once per solve (the sweeps reuse them);
-  // sized on first use for more contacts than a case holds (max_contacts is
-  // 600 to 800), so that later solves do not allocate.
+  // The diagonal blocks and their factors, once per solve (the sweeps reuse
+  // them); sized on first use for more contacts than a case holds
+  // (max_contacts is 600 to 800), so that later solves do not allocate.
+  thread_local std::vector<M3> diagonal;
   thread_local std::vector<Eigen::PartialPivLU<M3>> factors;
-  if (factors.size() < static_cast<size_t>(m)) factors.resize(std::max<size_t>(m, 1024));
-  for (Eigen::Index c = 0; c < m; ++c) factors[c].compute(M3(w.block<3, 3>(3 * c, 3 * c)));
+  if (factors.size() < static_cast<size_t>(m)) {
+    factors.resize(std::max<size_t>(m, 1024));
+    diagonal.resize(factors.size());
+  }
+  for (Eigen::Index c = 0; c < m; ++c) {
+    diagonal[c] = w.Diagonal(static_cast<int>(c));
+    factors[c].compute(diagonal[c]);
+  }
+  w.Displacements(q, r, u);
   stats.residual = NaturalMapResidual(q, mu, r, u);
   while (stats.residual > params.tolerance && stats.iterations < params.max_iterations) {
     for (Eigen::Index c = 0; c < m; ++c) {
-      const M3 a = w.block<3, 3>(3 * c, 3 * c);
+      const M3& a = diagonal[c];
       const V3 old = r.segment<3>(3 * c);
       const V3 b = u.segment<3>(3 * c) - a * old;  // free displacement of this contact, others fixed
       V3 rc = old;
@@ -214,23 +268,19 @@ ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, con
       const V3 delta = rc - old;
       if (delta.squaredNorm() > 0.0) {
         r.segment<3>(3 * c) = rc;
-        u.noalias() += w.middleCols<3>(3 * c) * delta;
+        u.noalias() += ColumnOf(w, static_cast<int>(c), 3 * m) * delta;
       }
     }
     ++stats.iterations;
     // Recompute u from scratch now and then so round-off does not drift.
-    if (stats.iterations % 50 == 0) {
-      u.noalias() = w * r;
-      u += q;
-    }
+    if (stats.iterations % 50 == 0) w.Displacements(q, r, u);
     stats.residual = NaturalMapResidual(q, mu, r, u);
     if (!std::isfinite(stats.residual)) {
       stats.status = ContactSolverStatus::kNonFinite;
       return stats;
     }
   }
-  u.noalias() = w * r;
-  u += q;
+  w.Displacements(q, r, u);
   stats.residual = NaturalMapResidual(q, mu, r, u);
   stats.status = stats.residual <= params.tolerance ? ContactSolverStatus::kConverged
                                                      : ContactSolverStatus::kMaxIterations;

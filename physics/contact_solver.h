@@ -56,6 +56,31 @@ ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, con
                                  const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
                                  Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u);
 
+// W given by its diagonal blocks and its block columns, which the solver
+// asks for only where a contact's force is not zero (to form W r) or changes
+// (to update u): most contacts within the alarm distance carry no force (5 %
+// of 400 in the five-coil embolization's last coil), so a W whose columns
+// are formed on demand (contact_response.cc) skips most of them.
+class ComplianceColumns {
+ public:
+  virtual ~ComplianceColumns() = default;
+  // W_cc, 3 x 3.
+  virtual Eigen::Matrix3d Diagonal(int c) = 0;
+  // W's block column of contact c: 3m x 3, column-major with leading
+  // dimension *stride; valid until the solve returns.
+  virtual const double* Column(int c, Eigen::Index* stride) = 0;
+  // u = W r + q (3m each); by default from the columns of the contacts
+  // with a force.
+  virtual void Displacements(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& r,
+                             Eigen::Ref<Eigen::VectorXd> u);
+};
+
+// The same with W given by columns (m = mu.size()); the sweeps are those of
+// the dense W, in the same order.
+ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u);
+
 // The natural-map residual of (r, u) for the problem, as defined above.
 double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::VectorXd& r, const Eigen::VectorXd& u);
 double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& mu,

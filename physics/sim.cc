@@ -111,6 +111,9 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.compliance.Resize(n, cap);
   d.compliance_current = false;
   d.contact_frames.assign(cap, Mat3::Identity());
+  d.contact_diagonal.assign(cap, Mat3::Zero());
+  d.contact_column_slot.assign(cap, -1);
+  d.contact_match.assign(cap, -1);
   d.contact_w.setZero(3 * cap, 3 * cap);
   d.contact_q.setZero(3 * cap);
   d.contact_r.setZero(3 * cap);

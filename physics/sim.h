@@ -79,6 +79,7 @@ struct ContactStepStats {
   double max_self_penetration_m = 0.0;  // m, after the correction
   int worst_wall_element = -1;          // 1, the segment with the largest wall penetration (-1: none)
   int projection_passes = 0;            // 1, frictionless passes applied after the main solve
+  int w_columns = 0;                    // 1, block columns of W the main solve formed (all m when W is formed whole)
   double max_overlap_after_passes_m = 0.0;  // m, largest overlap (wall or coil) the last check found
 };
 
@@ -151,6 +152,9 @@ struct SimData {
   ContactSpaceCompliance compliance;   // W = H C H^T from the factorised system (physics/contact_compliance.h)
   bool compliance_current = false;     // compliance updated for the last factorisation (FreeMotion clears it)
   std::vector<Mat3> contact_frames;    // rows n, t, s of each contact's frame
+  std::vector<Mat3> contact_diagonal;  // W_cc of each contact, scaled (W formed by parts, contact_response.cc)
+  std::vector<int> contact_column_slot;  // where contact c's block column of W is kept, -1: not formed
+  std::vector<int> contact_match;        // contact c's index in previous_contacts (warm start), -1: none
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   // The loads the coil put on the wall this step (main solve and passes):

@@ -48,18 +48,18 @@ constexpr const char* kTimelineHeader =
     "step,sim_time_s,deployed_length_m,contacts,wall_contacts,self_contacts,iterations,residual,"
     "projection_passes,sticking,sliding,step_time_ms,max_wall_penetration_m,max_self_penetration_m,"
     "worst_wall_element,free_motion_ms,detection_ms,compliance_ms,solve_ms,correction_ms,passes_ms,active_coil,"
-    "obstacle_contacts,overlap_after_passes_m,status,substeps\n";
+    "obstacle_contacts,overlap_after_passes_m,status,substeps,w_columns\n";
 
 void WriteTimelineRow(std::FILE* out, const physics::SimData& data, double step_ms) {
   const physics::ContactStepStats& cs = data.contact_stats;
   const physics::StepTimings& t = data.timings;
-  std::fprintf(out, "%lld,%.6f,%.9g,%d,%d,%d,%d,%.3g,%d,%d,%d,%.4f,%.4g,%.4g,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%.4g,%s,%d\n",
+  std::fprintf(out, "%lld,%.6f,%.9g,%d,%d,%d,%d,%.3g,%d,%d,%d,%.4f,%.4g,%.4g,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%.4g,%s,%d,%d\n",
                static_cast<long long>(data.step), data.time_s, data.catheter.deployed_length_m, cs.count, cs.wall,
                cs.self + cs.obstacle, cs.iterations, cs.residual, cs.projection_passes, cs.sticking, cs.sliding,
                step_ms, cs.max_wall_penetration_m, cs.max_self_penetration_m, cs.worst_wall_element,
                1e3 * t.free_motion_s, 1e3 * t.detection_s, 1e3 * t.compliance_s, 1e3 * t.solve_s,
                1e3 * t.correction_s, 1e3 * t.passes_s, data.active_coil, cs.obstacle, cs.max_overlap_after_passes_m,
-               StepStatusName(data.stats.status), data.stats.substeps);
+               StepStatusName(data.stats.status), data.stats.substeps, cs.w_columns);
 }
 
 }  // namespace

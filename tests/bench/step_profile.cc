@@ -6,6 +6,8 @@
 // penetration survey after each step); `make bench` uses the Google Benchmark
 // executables.
 //   coilsim_step_profile CASE.json DEPLOYED_MM [STEPS] [SETUP_SPEED_MM_PER_S]
+// Environment: COILSIM_PROFILE_COIL (which coil of the sequence is timed),
+// COILSIM_PROFILE_COMPLIANCE (how the timed steps form W), both below.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -41,12 +43,39 @@ int main(int argc, char** argv) {
   input.push_speed_m_per_s = setup_speed_m_per_s;
   const auto t0 = std::chrono::steady_clock::now();
   int setup_steps = 0;
+  // COILSIM_PROFILE_COIL=k: the coils before k of the case's sequence are
+  // deployed in full first, left 0.3 s, detached and the next loaded (as
+  // server/gestures/embolize-5.json does), and coil k is the one timed.
+  const char* profile_coil = std::getenv("COILSIM_PROFILE_COIL");
+  const int coil = profile_coil != nullptr ? std::atoi(profile_coil) : 0;
+  for (int k = 0; k < coil && k + 1 < static_cast<int>(c.model.coils.size()); ++k) {
+    input.push_speed_m_per_s = setup_speed_m_per_s;
+    while (data.catheter.deployed_length_m < c.model.coils[k].length_m - 1e-9) {
+      coilsim::physics::Step(c.model, input, &data);
+      ++setup_steps;
+    }
+    input.push_speed_m_per_s = 0.0;
+    for (int i = 0; i < static_cast<int>(0.3 / c.model.time_step_s); ++i) coilsim::physics::Step(c.model, input, &data);
+    data.coils[data.active_coil].detached = true;
+    for (int i = 0; i < static_cast<int>(0.1 / c.model.time_step_s); ++i) coilsim::physics::Step(c.model, input, &data);
+    coilsim::physics::LoadCoil(c.model, k + 1, &data);
+  }
+  input.push_speed_m_per_s = setup_speed_m_per_s;
   while (data.catheter.deployed_length_m < length_m) {
     coilsim::physics::Step(c.model, input, &data);
     ++setup_steps;
   }
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   input.push_speed_m_per_s = c.run.push_speed_m_per_s;
+  // COILSIM_PROFILE_COMPLIANCE=whole|parts: how the timed steps form W
+  // (ContactParams::compliance_form; the set-up steps keep the case's), for
+  // an A/B from the same state.
+  if (const char* form = std::getenv("COILSIM_PROFILE_COMPLIANCE")) {
+    const std::string f = form;
+    c.model.contact.compliance_form = f == "whole"   ? coilsim::physics::ComplianceForm::kWhole
+                                      : f == "parts" ? coilsim::physics::ComplianceForm::kByParts
+                                                     : coilsim::physics::ComplianceForm::kAuto;
+  }
   std::vector<double> times_ms;
   double contacts = 0, sweeps = 0, passes = 0, wall_pen = 0, self_pen = 0;
   int not_converged = 0, capped = 0;

@@ -27,3 +27,4 @@ coilsim_physics_test(line_contact_test)
 # Interposes malloc to count the step's heap allocations: a binary of its own.
 coilsim_physics_test(step_allocation_test)
 coilsim_physics_test(substep_test)
+coilsim_physics_test(compliance_by_parts_test)

@@ -71,6 +71,20 @@ TEST(InverseDiagonal, MatchesTheDenseInverse) {
   }
 }
 
+// W by parts (k = 3): each diagonal block and each block column against
+// the dense H C H^T.
+void CheckByParts(const BlockTridiagonal& a, const std::vector<Eigen::Matrix3d>& frames, int m,
+                  const Eigen::MatrixXd& expected, ContactSpaceCompliance* compliance) {
+  compliance->GroupEntries(m);
+  Eigen::MatrixXd column = Eigen::MatrixXd::Constant(3 * m, 3, 5.0);  // overwritten
+  for (int c = 0; c < m; ++c) {
+    const Eigen::Matrix3d diagonal = compliance->DiagonalBlock(a, frames, c);
+    EXPECT_LT((diagonal - expected.block<3, 3>(3 * c, 3 * c)).norm(), 1e-12 * expected.norm()) << "contact " << c;
+    compliance->Column(a, frames, m, c, column);
+    EXPECT_LT((column - expected.middleCols<3>(3 * c)).norm(), 1e-12 * expected.norm()) << "contact " << c;
+  }
+}
+
 // Contacts with 2 or 4 nodes (signed weights, as a self-contact), nodes
 // shared between contacts, one entry at the held node left out as the
 // response leaves it out, contacts listed out of node order.
@@ -125,6 +139,7 @@ void CheckAgainstDense(int k, unsigned seed) {
   compliance.Compute(a, k, frames, m, w);
   EXPECT_LT((w - expected).norm(), 1e-12 * expected.norm());
   EXPECT_LT((w - w.transpose()).norm(), 1e-12 * expected.norm());
+  if (k == 3) CheckByParts(a, frames, m, expected, &compliance);
 }
 
 TEST(ContactSpaceCompliance, FrameRowsMatchTheDenseInverse) {
@@ -188,6 +203,7 @@ TEST(ContactSpaceCompliance, ReusedObjectHeldEndAndEdgeNodes) {
     auto w = storage.topLeftCorner(k * m, k * m);
     compliance.Compute(a, k, frames, m, w);
     EXPECT_LT((w - expected).norm(), 1e-12 * expected.norm()) << "k = " << k;
+    if (k == 3) CheckByParts(a, frames, m, expected, &compliance);
     return Eigen::MatrixXd(w);
   };
   const std::vector<std::vector<Node>> main = {
