@@ -259,16 +259,52 @@ Fifth day (jams, and the free motion with contact forces):
     contacts rose from 68 to 94 on average, Gauss-Seidel from 28 to 72 sweeps, and the solve from
     0.33 to 2.8 ms. The median step went 1.63 -> 2.7 ms, and the embolization still jammed.
 
+Sixth day (W by parts; binaries or forms run in turn):
+
+- **W formed by parts** (`ContactParams::compliance_form`, timeline column `w_columns`). In the
+  embolization's last coil only about 5 % of the 400 contacts within the alarm distance carry a force
+  (30 % in the sphere-3d deployment), yet W was formed whole, O(m^2) pairs: 11.8 ms a step. Gauss-Seidel
+  now takes W as columns (`ComplianceColumns`) and asks for a contact's block column only when its force
+  is not zero: to form W r and to update u. By parts, every diagonal block is formed by carrying the
+  contact's own row along the chain between its nodes, and a column by one solve of the chain with the
+  contact's loads (about 45 us on 201 nodes). A cost model picks the form per step: whole costs about
+  60 ns per contact pair, by parts about two columns per contact that was warm-started with a force,
+  plus 8. The sphere-3d deployment at h = 1 ms never picks by parts, and its trajectory is unchanged to
+  the bit (the dense path is the same code); at h = 10 ms, 16 of its 1050 steps do. Checked: diagonal blocks and columns against the dense inverse
+  (`contact_compliance_test`); a step by parts against the whole W, to 1e-12 m, at three stages of a
+  deployment (`ComplianceByParts.GivesTheStepOfTheWholeW`); and, in a temporary build not kept, every
+  column formed over 2500 by-parts solves of the embolization against the whole W (largest difference
+  1e-13 of the scaled W).
+  - Same state, two processes (`COILSIM_PROFILE_COIL=4 COILSIM_PROFILE_COMPLIANCE=whole|parts
+    coilsim_step_profile server/cases/embolization-7mm.json 40 100 20`: the fifth coil at 42 mm among the
+    four detached ones, 285 contacts): compliance 2.49 -> 0.31 ms, solve (which now forms the columns)
+    0.57 -> 1.64 ms, their sum 3.06 -> 1.95 ms; the median step was 7.54 against 7.53 ms, the other stages
+    differing by run-to-run noise (detection 1.64 against 2.05 ms). The saving grows as m^2: at 400
+    contacts whole W cost 11.8 ms.
+  - The 500-beam coil of `BM_DenseSphereStep` at 50 mm (301 contacts, most with a force, a 501-node
+    chain), forced by parts: solve 28.9 -> 55.2 ms, compliance 4.06 -> 0.32 ms. The cost model takes W
+    whole there (a column costs in proportion to the nodes).
+- **Tried and not kept: one product per segment in the compliance.** A contact's two entries at nodes j
+  and j + 1 make one load column C_jj r_j^T + C_{j,j+1} r_{j+1}^T, halving the pair products.
+  It matched the dense inverse, but `BM_ContactCompliance` (8 runs in turn, minimum) went
+  131 -> 173, 732 -> 813 and 5647 -> 5549 us at 50, 200 and 500 contacts: the pair products are not what
+  the time is.
+- **Tried and not kept: compiler flags.** `-mavx2 -mfma` (and `-march=native`, which adds AVX-512) over the
+  default x86-64 build: free motion 275 -> 242 us in one run and 298 -> 303 us in the next, the block solve
+  slower with AVX-512 (75 -> 96 us), the sphere-3d deployment's median 1.83 / 1.44 ms against 1.72 /
+  1.43 ms in two rounds. Within the machine's noise, and it ties the binaries to the build machine.
+- **Counters.** The stick / slip, not-converged and overflow counters count each step once, from the
+  contacts it reports: the sums of the timeline's columns (they added a failed attempt and each sub-step).
+
 What is left: at the median (about 60 contacts) the step is about 0.25 ms of free motion, then about
 equal shares of detection, passes, compliance and solve. The passes exist because the free motion
 carries the coil far from where the contacts leave it (above): surfaces it moved apart are no contacts
 of the main solve, and get a frictionless normal correction when the correction brings them back. Carrying
 the contact forces into the free motion removes most passes but, measured, costs more in the solve than it
-saves. The tail (150-320 contacts) is in the dense Gauss-Seidel (O(m^2) per sweep, up to about 170
-sweeps) and the compliance (O(m^2) pairs, 7-10 ms a step at 270-320 contacts in the embolization's
-last coils). Reaching 1 ms, and 60 steps/s with 1000 beams, would need:
-- for the tail, a solver whose sweep is not O(m^2), and a compliance that is not gathered pair by pair;
-- fewer passes without more contacts.
+saves. Where many contacts carry a force (the sphere-3d tail, the dense 500-beam coil) the dense
+Gauss-Seidel (O(m) per update of a contact's force) and the compliance (O(m^2) pairs) remain; W by parts
+removes the compliance only where few contacts carry a force. Reaching 1 ms at the 200-beam median would
+need fewer passes without more contacts, and a cheaper detection and free motion.
 The five-coil embolization needs detached coils that move."""
 
 
@@ -371,16 +407,24 @@ def main():
             add("Where the time of the steps taken once goes, coil by coil (mean ms per step of each stage, "
                 "the timeline's stage columns; the contacts' mean with them):")
             add("")
-            add("| coil | contacts (mean) | " + " | ".join(k.replace("_ms", "") for k, _ in STAGES) + " | step |")
-            add("|---|---|" + "---|" * len(STAGES) + "---|")
+            by_parts = "w_columns" in rows[0]
+            add("| coil | contacts (mean) | " + " | ".join(k.replace("_ms", "") for k, _ in STAGES) + " | step |"
+                + (" steps with W by parts | W columns formed by them (mean) |" if by_parts else ""))
+            add("|---|---|" + "---|" * len(STAGES) + "---|" + ("---|---|" if by_parts else ""))
             for coil in sorted({int(r["active_coil"]) for r in rows}):
                 once = [r for r in rows if int(r["active_coil"]) == coil and r.get("status", "ok") == "ok"
                         and (r.get("substeps") or "0") == "0"]
                 if not once:
                     continue
                 mean = lambda k: sum(float(r[k]) for r in once) / len(once)
+                parts = [r for r in once if by_parts and int(r["contacts"]) > 0
+                         and int(r["w_columns"]) < int(r["contacts"])]
+                extra = ""
+                if by_parts:
+                    columns = sum(int(r["w_columns"]) for r in parts) / len(parts) if parts else 0.0
+                    extra = f" {len(parts)} | {columns:.0f} |"
                 add(f"| {coil} | {mean('contacts'):.0f} | " + " | ".join(f"{mean(k):.2f}" for k, _ in STAGES)
-                    + f" | {mean('step_time_ms'):.2f} |")
+                    + f" | {mean('step_time_ms'):.2f} |" + extra)
             add("")
         result = load_json(os.path.join(bench, "embolization-7mm.result.json"))
         if result:
