@@ -47,6 +47,13 @@ double WallKernel(const WallCompliance& wall, const Vec3& a, const Vec3& b) {
   return std::exp(-0.5 * (a - b).squaredNorm() / (s * s)) / (M_PI * s * wall.elasticity_pa);
 }
 
+// The wall's block of W between wall contacts a and b (eq. 5, in their
+// frames): g(|p_a - p_b|) / e F_a F_b^T.
+Mat3 WallBlock(const WallCompliance& wall, const SimData& d, const CoilPose& pose, int a, int b) {
+  return WallKernel(wall, ContactPoint(pose, d.contacts[a]), ContactPoint(pose, d.contacts[b])) * d.contact_frames[a] *
+         d.contact_frames[b].transpose();
+}
+
 void CountKinds(const std::vector<Contact>& contacts, ContactStepStats* stats) {
   for (const Contact& c : contacts) {
     if (c.kind == ContactKind::kWall) ++stats->wall;
@@ -155,16 +162,10 @@ class ColumnsOnDemand : public ComplianceColumns {
       slot = slots_++;
       auto column = storage.block(0, 3 * slot, 3 * m_, 3);
       d_.compliance.Column(d_.system, d_.contact_frames, m_, c, column);
-      const Contact& cc = d_.contacts[c];
-      if (wall_ != nullptr && cc.kind == ContactKind::kWall) {
-        const CoilData& coil = d_.coils[d_.active_coil];
-        const Vec3 pc = ContactPoint(coil.pose, cc);
-        const Mat3& fc = d_.contact_frames[c];
+      if (wall_ != nullptr && d_.contacts[c].kind == ContactKind::kWall) {
+        const CoilPose& pose = d_.coils[d_.active_coil].pose;
         for (int b = 0; b < m_; ++b) {
-          const Contact& cb = d_.contacts[b];
-          if (cb.kind != ContactKind::kWall) continue;
-          column.block<3, 3>(3 * b, 0) +=
-              WallKernel(*wall_, ContactPoint(coil.pose, cb), pc) * d_.contact_frames[b] * fc.transpose();
+          if (d_.contacts[b].kind == ContactKind::kWall) column.block<3, 3>(3 * b, 0) += WallBlock(*wall_, d_, pose, b, c);
         }
       }
       column /= scale_;
@@ -351,16 +352,10 @@ void ContactResponse(const SimModel& model, SimData* data) {
   } else {
     CoilCompliance(data, 3, w);
     const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
-    for (int a = 0; a < m; ++a) {
-      const Contact& ca = d.contacts[a];
-      const Mat3& fa = d.contact_frames[a];
-      if (wall != nullptr && ca.kind == ContactKind::kWall) {
-        const Vec3 pa = ContactPoint(coil.pose, ca);
-        for (int b = 0; b < m; ++b) {
-          const Contact& cb = d.contacts[b];
-          if (cb.kind != ContactKind::kWall) continue;
-          w.block<3, 3>(3 * a, 3 * b) += WallKernel(*wall, pa, ContactPoint(coil.pose, cb)) * fa * FrameRows(cb).transpose();
-        }
+    for (int a = 0; wall != nullptr && a < m; ++a) {
+      if (d.contacts[a].kind != ContactKind::kWall) continue;
+      for (int b = 0; b < m; ++b) {
+        if (d.contacts[b].kind == ContactKind::kWall) w.block<3, 3>(3 * a, 3 * b) += WallBlock(*wall, d, coil.pose, a, b);
       }
     }
     compliance_scale = w.diagonal().mean();

@@ -126,6 +126,16 @@ TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
   EXPECT_GT(t.pass_steps, 10);
 }
 
+// The same with W formed by parts in every step (ContactParams::
+// compliance_form; the cost model rarely picks it in so small a coil).
+TEST(Step, NoAllocationWithWFormedByParts) {
+  SimModel model = BumpyDeployment();
+  model.contact.compliance_form = ComplianceForm::kByParts;
+  const Tally t = CountAllocations(model);
+  EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_GT(t.contact_steps, 300);
+}
+
 // The same where steps jam and are taken again in sub-steps: a jam is
 // declared above 0.3 um of overlap, below the passes' 1 um tolerance, so
 // that many steps jam (some in their sub-steps too, and are undone).
