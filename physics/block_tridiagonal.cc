@@ -1,13 +1,14 @@
 #include "physics/block_tridiagonal.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace coilsim::physics {
 
 void BlockTridiagonal::Resize(int block_count) {
   diag_.assign(block_count, Mat6::Zero());
   upper_.assign(block_count > 0 ? block_count - 1 : 0, Mat6::Zero());
-  pivot_.assign(block_count, Eigen::LLT<Mat6>());
+  pivot_inverse_.assign(block_count, Mat6::Zero());
   gain_.assign(upper_.size(), Mat6::Zero());
 }
 
@@ -34,9 +35,31 @@ bool BlockTridiagonal::Factorize() {
   for (int i = 0; i < n; ++i) {
     schur = diag_[i];
     if (i > 0) schur.noalias() -= upper_[i - 1].transpose() * gain_[i - 1];
-    pivot_[i].compute(schur);
-    if (pivot_[i].info() != Eigen::Success) return false;
-    if (i + 1 < n) gain_[i] = pivot_[i].solve(upper_[i]);
+    // Cholesky S_i = L L^T and L^-1 (fixed-size loops), then S_i^-1 =
+    // L^-T L^-1, formed once: every later use is a fixed-size 6x6 product.
+    Mat6 l = Mat6::Zero();
+    for (int j = 0; j < 6; ++j) {
+      double pivot = schur(j, j);
+      for (int k = 0; k < j; ++k) pivot -= l(j, k) * l(j, k);
+      if (!(pivot > 0.0)) return false;  // not positive definite (or NaN)
+      l(j, j) = std::sqrt(pivot);
+      for (int r = j + 1; r < 6; ++r) {
+        double sum = schur(r, j);
+        for (int k = 0; k < j; ++k) sum -= l(r, k) * l(j, k);
+        l(r, j) = sum / l(j, j);
+      }
+    }
+    Mat6 l_inverse = Mat6::Zero();  // lower triangular, by forward substitution
+    for (int j = 0; j < 6; ++j) {
+      l_inverse(j, j) = 1.0 / l(j, j);
+      for (int r = j + 1; r < 6; ++r) {
+        double sum = 0.0;
+        for (int k = j; k < r; ++k) sum += l(r, k) * l_inverse(k, j);
+        l_inverse(r, j) = -sum / l(r, r);
+      }
+    }
+    pivot_inverse_[i].noalias() = l_inverse.transpose() * l_inverse;
+    if (i + 1 < n) gain_[i].noalias() = pivot_inverse_[i] * upper_[i];
   }
   return true;
 }
@@ -50,7 +73,7 @@ void BlockTridiagonal::Solve(Eigen::VectorXd* b) const {
   }
   // Backward: x_i = S_i^-1 y_i - G_i x_{i+1}.
   for (int i = n - 1; i >= 0; --i) {
-    Vec6 yi = pivot_[i].solve(Vec6(x.segment<6>(6 * i)));
+    Vec6 yi = pivot_inverse_[i] * x.segment<6>(6 * i);
     if (i + 1 < n) yi.noalias() -= gain_[i] * x.segment<6>(6 * i + 6);
     x.segment<6>(6 * i) = yi;
   }
@@ -62,7 +85,7 @@ void BlockTridiagonal::SolveColumns(Eigen::Ref<Eigen::MatrixXd> x) const {
     x.middleRows<6>(6 * i).noalias() -= gain_[i - 1].transpose() * x.middleRows<6>(6 * i - 6);
   }
   for (int i = n - 1; i >= 0; --i) {
-    pivot_[i].solveInPlace(x.middleRows<6>(6 * i));
+    x.middleRows<6>(6 * i) = (pivot_inverse_[i] * x.middleRows<6>(6 * i)).eval();
     if (i + 1 < n) x.middleRows<6>(6 * i).noalias() -= gain_[i] * x.middleRows<6>(6 * i + 6);
   }
 }
@@ -74,7 +97,7 @@ void BlockTridiagonal::SolveColumns(Eigen::Matrix<double, Eigen::Dynamic, 3>* b,
     x.middleRows<6>(6 * i).noalias() -= gain_[i - 1].transpose() * x.middleRows<6>(6 * i - 6);
   }
   for (int i = n - 1; i >= 0; --i) {
-    Eigen::Matrix<double, 6, 3> yi = pivot_[i].solve(Eigen::Matrix<double, 6, 3>(x.middleRows<6>(6 * i)));
+    Eigen::Matrix<double, 6, 3> yi = pivot_inverse_[i] * x.middleRows<6>(6 * i);
     if (i + 1 < n) yi.noalias() -= gain_[i] * x.middleRows<6>(6 * i + 6);
     x.middleRows<6>(6 * i) = yi;
   }
@@ -86,7 +109,7 @@ void BlockTridiagonal::InverseDiagonal(std::vector<Mat6>* c) const {
   std::vector<Mat6>& inv = *c;
   Mat6 gc;
   for (int i = n - 1; i >= 0; --i) {
-    inv[i] = pivot_[i].solve(Mat6::Identity());
+    inv[i] = pivot_inverse_[i];
     if (i + 1 < n) {
       gc.noalias() = gain_[i] * inv[i + 1];
       inv[i].noalias() += gc * gain_[i].transpose();

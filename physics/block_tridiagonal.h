@@ -50,7 +50,7 @@ class BlockTridiagonal {
  private:
   std::vector<Mat6> diag_;
   std::vector<Mat6> upper_;
-  std::vector<Eigen::LLT<Mat6>> pivot_;  // Cholesky of the Schur complements S_i
+  std::vector<Mat6> pivot_inverse_;  // S_i^-1 of the Schur complements S_i (from their Cholesky factors)
   std::vector<Mat6> gain_;              // G_i = S_i^-1 U_i
 };
 
