@@ -179,29 +179,32 @@ TEST(Batch, DetachResetAndUnfinishedRuns) {
   EXPECT_NE(r["status"].get<std::string>().find("max_sim_time_s"), std::string::npos);
 }
 
-// The second coil of the five-coil embolization, pushed at 20 mm/s against
-// the first (detached, rigid): from 8.7 s on, steps jam at h = 1 ms (the free
-// motion springs the coil back through the wires it rests on). Taken again in
-// 10 sub-steps (ContactParams::jam_substeps), most of them go through, and no
-// overlap above the 5 um jam tolerance is left. (At 1 sub-step, each of those
-// steps stays jammed and the feed holds: measured, docs/BENCHMARKS.md.)
+// Steps that jam are taken again in sub-steps. A jam (an overlap above the
+// 5 um tolerance left after the projection passes) comes where the free
+// motion carries the coil far into what it rests on: in the five-coil
+// embolization the second coil, pushed against the first, jams from about
+// 8.7 s on at h = 1 ms (docs/BENCHMARKS.md). Whether and when such a
+// chaotic run jams moves with round-off, so this test makes jams common
+// instead: with one projection pass a step (60 by default) the sphere-3d
+// deployment leaves more than 5 um in hundreds of steps of its first 3 s.
+// Taken again in 10 sub-steps (ContactParams::jam_substeps), whose smaller
+// motions one pass can hold, most of them go through, and no overlap above
+// the jam tolerance is left.
 TEST(Batch, JammedStepsAreTakenAgainInSubsteps) {
   Case c;
   std::string error;
-  ASSERT_TRUE(LoadCase(std::string(COILSIM_CASES_DIR) + "/embolization-7mm.json", &c, &error)) << error;
-  c.run.max_sim_time_s = 9.0;
+  ASSERT_TRUE(LoadCase(std::string(COILSIM_CASES_DIR) + "/sphere-3d.json", &c, &error)) << error;
+  c.model.contact.projection_passes = 1;
+  c.run.max_sim_time_s = 3.0;
   const std::string timeline = ::testing::TempDir() + "coilsim_batch_substeps_" + std::to_string(getpid()) + ".csv";
   const json r = RunGesture(c, R"({"commands": [
-      {"t_s": 0, "kind": "push", "speed_mm_per_s": 20},
-      {"t_s": 5.6, "kind": "detach"},
-      {"t_s": 5.7, "kind": "next-coil"},
-      {"t_s": 5.7, "kind": "push", "speed_mm_per_s": 20},
-      {"t_s": 9.0, "kind": "stop"}]})",
+      {"t_s": 0, "kind": "push", "speed_mm_per_s": 10},
+      {"t_s": 3.0, "kind": "stop"}]})",
                             timeline);
   EXPECT_EQ(r["rejected_commands"].size(), 0u);
   const int64_t substepped = r["counters"]["substepped_steps"].get<int64_t>();
   const int64_t jammed = r["counters"]["jammed_steps"].get<int64_t>();
-  EXPECT_GE(substepped, 1);
+  EXPECT_GE(substepped, 20);
   EXPECT_LE(2 * jammed, substepped);  // most go through
   EXPECT_EQ(r["counters"]["recoveries"], 0);
   EXPECT_LT(r["max_wall_penetration_m"].get<double>(), 5e-6);
