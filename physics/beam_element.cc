@@ -68,7 +68,10 @@ void ComputeElementForces(const CoilModel& model, int k, const Vec3& x_a, const 
   b.block<3, 3>(3, 9) = a * inv_l0;
 
   out->force = l0 * b.transpose() * sigma;
-  out->stiffness = l0 * b.transpose() * c.asDiagonal() * b;
+  // A coefficient-wise product: at 12 x 6 x 12 Eigen would otherwise take its
+  // general blocked matrix product, whose packing costs more than the sums.
+  const Eigen::Matrix<double, 6, 12> cb = (l0 * c).asDiagonal() * b;
+  out->stiffness = b.transpose().lazyProduct(cb);
 }
 
 void ElementFullTangent(const CoilModel& model, int k, const Vec3& x_a, const Quat& q_a, const Vec3& x_b,

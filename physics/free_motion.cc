@@ -105,7 +105,10 @@ StepStatus FreeMotion(const SimModel& model, SimData* data) {
   d.stats.line_search_halvings = halvings;
   if (halvings > 0) ++d.counters.line_searches;
 
-  ApplyIncrement(b, 1.0, &coil.pose);
+  // The last evaluation of phi was at the accepted increment b: its trial
+  // pose is the new pose (swapped in, no copy; the trial pose is rewritten
+  // before it is read again).
+  std::swap(coil.pose, d.trial_pose);
   for (int i = 0; i < n; ++i) {
     coil.v_m_per_s[i] = b.segment<3>(6 * i) / h;
     coil.w_rad_per_s[i] = b.segment<3>(6 * i + 3) / h;
