@@ -2,12 +2,12 @@
 // A symmetric block-tridiagonal matrix with 6x6 blocks: the tangent matrix of
 // a chain of beams (each node couples only with its two neighbours).
 // Factorisation and solves are O(n) block operations (block LDL^T, "Thomas"
-// algorithm with Cholesky-factored pivots); no dense matrix is ever formed.
+// algorithm; each 6x6 pivot is Cholesky-factored and its inverse kept, so
+// that every later use is a fixed-size product); no dense matrix is ever formed.
 // All storage is sized once (Resize) and reused: Factorize and Solve do not
 // allocate.
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace coilsim::physics {
@@ -51,7 +51,7 @@ class BlockTridiagonal {
   std::vector<Mat6> diag_;
   std::vector<Mat6> upper_;
   std::vector<Mat6> pivot_inverse_;  // S_i^-1 of the Schur complements S_i (from their Cholesky factors)
-  std::vector<Mat6> gain_;              // G_i = S_i^-1 U_i
+  std::vector<Mat6> gain_;           // G_i = S_i^-1 U_i
 };
 
 }  // namespace coilsim::physics

@@ -1,5 +1,6 @@
 #include "physics/block_tridiagonal.h"
 
+#include <limits>
 #include <random>
 
 #include <Eigen/Dense>
@@ -48,6 +49,16 @@ TEST(BlockTridiagonal, RejectsIndefinite) {
   a.Resize(2);
   a.diag(0) = Mat6::Identity();
   a.diag(1) = -Mat6::Identity();
+  EXPECT_FALSE(a.Factorize());
+}
+
+// A NaN in a block (a state gone non-finite) fails the factorisation rather
+// than giving NaN factors.
+TEST(BlockTridiagonal, RejectsNaN) {
+  BlockTridiagonal a;
+  a.Resize(3);
+  for (int i = 0; i < 3; ++i) a.diag(i) = 4.0 * Mat6::Identity();
+  a.diag(2)(3, 3) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(a.Factorize());
 }
 
