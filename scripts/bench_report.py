@@ -295,16 +295,43 @@ Sixth day (W by parts; binaries or forms run in turn):
   1.43 ms in two rounds. Within the machine's noise, and it ties the binaries to the build machine.
 - **Counters.** The stick / slip, not-converged and overflow counters count each step once, from the
   contacts it reports: the sums of the timeline's columns (they added a failed attempt and each sub-step).
+Seventh day (Eigen's general kernels out of the 6 x 6 and 12 x 12 products; binaries run in turn):
 
-What is left: at the median (about 60 contacts) the step is about 0.25 ms of free motion, then about
-equal shares of detection, passes, compliance and solve. The passes exist because the free motion
+- **Each pivot's inverse kept.** The block solve took S_i^-1 y through Eigen's LLT, whose solve with a
+  matrix right-hand side (the gains G_i = S_i^-1 U_i, the inverse's diagonal blocks) goes through its
+  general triangular kernels (`triangular_solve_matrix` in the profile). `BlockTridiagonal::Factorize` now
+  factors each 6 x 6 pivot by Cholesky in fixed-size loops, inverts L by forward substitution and keeps
+  S_i^-1 = L^-T L^-1: every later use is a fixed-size product. On 201 blocks, both versions in one binary,
+  minimum of 400 calls: factorize 64 -> 52 us, solve 15 -> 5 us, the inverse's diagonal 45 -> 11 us (a second
+  run at a slower moment: 85 -> 54, 16 -> 5, 61 -> 12). Checked by the dense-Cholesky and dense-inverse tests
+  as before; a NaN in a block now fails the factorisation (`BlockTridiagonal.RejectsNaN`).
+- **The element stiffness.** `l0 B^T C B` (12 x 6 by 6 x 12) went to Eigen's blocked GEMM (its packing was
+  1.4 % of the samples): it is now `B^T.lazyProduct(C B)`. The line search's last trial pose is the new pose
+  (swapped in, where the increment was applied a second time).
+- Same state, the binaries run in turn (`coilsim_step_profile server/cases/sphere-3d.json 50 400 20`, 400
+  steps from 50 mm, 58 contacts, minimum of 4 runs each): median step 1.64 -> 1.49 ms; free motion
+  0.294 -> 0.243, compliance 0.230 -> 0.187, correction 0.025 -> 0.014, passes 0.579 -> 0.546 ms; detection
+  (0.372 / 0.369) and solve (0.127 / 0.123) unchanged, as their code is.
+- The round-off changed, so the trajectories differ from the last edition's: Table 1 was measured again
+  (docs/metrics.md). `Batch.JammedStepsAreTakenAgainInSubsteps` relied on the five-coil embolization's
+  second coil jamming near 8.7 s; with this round-off that run no longer jams before 9 s (9 sub-stepped steps
+  before, none now). It now makes jams common instead (sphere-3d with one projection pass a step: 119
+  sub-stepped steps in 3 s, 2.7 s of test against 24 s).
+- **Tried and not kept: a loaded segment's wall contact kept in the main solve.** Where a segment's wall
+  contact carried a force in the last step (main solve or pass), the main detection kept it whatever the
+  free gap, so that the frictional solve, not the passes, would hold the tip the free motion swings away.
+  Over the sphere-3d deployment (run beside the old binary): passes 1.91 -> 0.84 a step, but contacts 73 ->
+  118 on average, Gauss-Seidel 27 -> 46 sweeps, solve 0.51 -> 2.6 ms, median step 2.05 -> 2.67 ms.
+
+What is left: at the median (about 60 contacts) the step is about 0.24 ms of free motion, then about
+equal shares of detection, passes, compliance and solve (the stage table above). The passes exist because the free motion
 carries the coil far from where the contacts leave it (above): surfaces it moved apart are no contacts
 of the main solve, and get a frictionless normal correction when the correction brings them back. Carrying
 the contact forces into the free motion removes most passes but, measured, costs more in the solve than it
-saves. Where many contacts carry a force (the sphere-3d tail, the dense 500-beam coil) the dense
+saves; so does keeping a loaded segment's wall contact (seventh day). Where many contacts carry a force (the sphere-3d tail, the dense 500-beam coil) the dense
 Gauss-Seidel (O(m) per update of a contact's force) and the compliance (O(m^2) pairs) remain; W by parts
 removes the compliance only where few contacts carry a force. Reaching 1 ms at the 200-beam median would
-need fewer passes without more contacts, and a cheaper detection and free motion.
+need fewer passes without more contacts, and a cheaper detection.
 The five-coil embolization needs detached coils that move."""
 
 
