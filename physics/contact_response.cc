@@ -95,19 +95,38 @@ void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
 // The same contact in the last step (same kind and segments; of a line
 // contact's two, the one nearest along the segment): its index in
 // d.previous_contacts, -1: none.
+// Walks the last step's contacts of ca's element only, in their order
+// (IndexPreviousContacts), so that a tie goes to the first as in a scan of all.
 int PreviousMatch(const SimData& d, const Contact& ca) {
   int match = -1;
-  for (size_t p = 0; p < d.previous_contacts.size(); ++p) {
+  if (ca.element < 0 || ca.element >= static_cast<int>(d.previous_first_of_element.size())) return match;
+  for (int p = d.previous_first_of_element[ca.element]; p >= 0; p = d.previous_next_of_element[p]) {
     const Contact& cp = d.previous_contacts[p];
     if (cp.kind != ca.kind || cp.element != ca.element || cp.other_element != ca.other_element ||
         cp.other_coil != ca.other_coil) {
       continue;
     }
     if (match < 0 || std::abs(cp.xi - ca.xi) < std::abs(d.previous_contacts[match].xi - ca.xi)) {
-      match = static_cast<int>(p);
+      match = p;
     }
   }
   return match;
+}
+
+// Chains the last step's contacts by element, each chain in increasing index
+// (O(contacts + elements); the match was a scan of every previous contact
+// for every contact, O(m^2)).
+void IndexPreviousContacts(SimData* data) {
+  SimData& d = *data;
+  std::fill(d.previous_first_of_element.begin(), d.previous_first_of_element.end(), -1);
+  d.previous_next_of_element.resize(d.previous_contacts.size());  // within capacity: no allocation
+  for (int p = static_cast<int>(d.previous_contacts.size()) - 1; p >= 0; --p) {
+    const int e = d.previous_contacts[p].element;
+    d.previous_next_of_element[p] = -1;
+    if (e < 0 || e >= static_cast<int>(d.previous_first_of_element.size())) continue;
+    d.previous_next_of_element[p] = d.previous_first_of_element[e];
+    d.previous_first_of_element[e] = p;
+  }
 }
 
 // Whether the main solve forms W by parts (every diagonal block, and a
@@ -332,6 +351,7 @@ void ContactResponse(const SimModel& model, SimData* data) {
   auto mu = d.contact_mu.head(m);
   // The warm start (below): the force of the same contact in the last step.
   int warm = 0;  // contacts with one
+  IndexPreviousContacts(data);
   for (int a = 0; a < m; ++a) {
     d.contact_match[a] = PreviousMatch(d, d.contacts[a]);
     warm += d.contact_match[a] >= 0 && d.previous_forces_n[d.contact_match[a]].squaredNorm() > 0.0;

@@ -138,6 +138,9 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.wall_clearance_x_m.assign(2 * static_cast<size_t>(cm.element_count), Vec3::Zero());
   d.previous_contacts.clear();
   d.previous_contacts.reserve(cap);
+  d.previous_first_of_element.assign(cm.element_count, -1);
+  d.previous_next_of_element.clear();
+  d.previous_next_of_element.reserve(cap);
   d.previous_forces_n.clear();
   d.previous_forces_n.reserve(cap);
   d.contact_stats = ContactStepStats{};

@@ -187,6 +187,9 @@ struct SimData {
   std::vector<Vec3> wall_clearance_x_m;
   std::vector<Contact> previous_contacts;       // last step's contacts, for the warm start
   std::vector<Vec3> previous_forces_n;          // N, their forces in W (on `element`)
+  // previous_contacts chained by element (contact_response.cc): the first of
+  // each element's, and each one's next of the same element (-1: none).
+  std::vector<int> previous_first_of_element, previous_next_of_element;
 };
 
 // Validates and sizes `data` for `model`, the coil held in the catheter at `tip`.
