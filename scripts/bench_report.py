@@ -317,6 +317,16 @@ Seventh day (Eigen's general kernels out of the 6 x 6 and 12 x 12 products; bina
   second coil jamming near 8.7 s; with this round-off that run no longer jams before 9 s (9 sub-stepped steps
   before, none now). It now makes jams common instead (sphere-3d with one projection pass a step: 119
   sub-stepped steps in 3 s, 2.7 s of test against 24 s).
+- **After the run** (commit 104b7d6, not in these tables): the warm start's match of each contact with the
+  last step's went through every previous contact, O(m^2) a step (about 460 000 comparisons at the 681
+  contacts the embolization reached); the previous contacts are now chained by element, O(m). The
+  sphere-3d timeline is the same to the bit; at 58 and 148 contacts the step did not change beyond the
+  noise (step_profile, binaries in turn).
+- **Tried and not kept: a box test before the wall grid's sphere test.** Rejecting a triangle whose centre
+  lies beyond the reach from the segment's box along an axis, before the exact distance, keeps the same
+  candidates (the sphere-3d timeline was the same to the bit) but made the detection slower: 0.350 ->
+  0.383 ms at 58 contacts and 0.865 -> 0.899 ms at 148 (minimum of 4 and 3 runs in turn). Most triangles
+  of the cells gathered pass it.
 - **Tried and not kept: a loaded segment's wall contact kept in the main solve.** Where a segment's wall
   contact carried a force in the last step (main solve or pass), the main detection kept it whatever the
   free gap, so that the frictional solve, not the passes, would hold the tip the free motion swings away.
