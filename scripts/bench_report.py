@@ -322,6 +322,14 @@ Seventh day (Eigen's general kernels out of the 6 x 6 and 12 x 12 products; bina
   contacts the embolization reached); the previous contacts are now chained by element, O(m). The
   sphere-3d timeline is the same to the bit; at 58 and 148 contacts the step did not change beyond the
   noise (step_profile, binaries in turn).
+- **The cost model of W by parts, checked after the faster block solve.** A column's chain solve (three
+  right-hand sides from the contact's first node, 201 nodes) went 33 -> 10.4 us (both versions in one
+  binary, minimum of 2000), and W whole got cheaper too. At the sphere-3d coil at 82 mm (146 contacts,
+  `COILSIM_PROFILE_COMPLIANCE=whole|parts coilsim_step_profile server/cases/sphere-3d.json 80 200 20`,
+  two runs each in turn) the two forms cost the same: compliance + solve 2.86 and 2.94 ms whole, 3.01 and
+  3.00 ms by parts; median step 5.10-5.29 against 5.20-5.29 ms. The model takes W whole there, which is
+  right within the noise, though W whole now costs about 40 ns a pair (0.85 ms at 146 contacts) where the
+  model assumes 60: both of its constants are lower than fitted, in about the same ratio. Not re-fitted.
 - **Tried and not kept: a box test before the wall grid's sphere test.** Rejecting a triangle whose centre
   lies beyond the reach from the segment's box along an axis, before the exact distance, keeps the same
   candidates (the sphere-3d timeline was the same to the bit) but made the detection slower: 0.350 ->
