@@ -93,10 +93,9 @@ void CoilCompliance(SimData* data, int k, Eigen::Ref<Eigen::MatrixXd> w) {
 }
 
 // The same contact in the last step (same kind and segments; of a line
-// contact's two, the one nearest along the segment): its index in
-// d.previous_contacts, -1: none.
-// Walks the last step's contacts of ca's element only, in their order
-// (IndexPreviousContacts), so that a tie goes to the first as in a scan of all.
+// contact's two, the one nearest along the segment, the first of them on a
+// tie): its index in d.previous_contacts, -1: none. Only the last step's
+// contacts on ca's element are walked, in their order (IndexPreviousContacts).
 int PreviousMatch(const SimData& d, const Contact& ca) {
   int match = -1;
   if (ca.element < 0 || ca.element >= static_cast<int>(d.previous_first_of_element.size())) return match;
