@@ -62,10 +62,12 @@ Eigen::Matrix3d ContactSpaceCompliance::DiagonalBlock(const BlockTridiagonal& sy
 void ContactSpaceCompliance::Column(const BlockTridiagonal& system, const std::vector<Eigen::Matrix3d>& frames, int m,
                                     int contact, Eigen::Ref<Eigen::MatrixXd> column) {
   assert(column.rows() == 3 * m && column.cols() == 3);
-  loads_.setZero();
   const int begin = contact_start_[contact], end = contact_start_[contact + 1];
-  column.setZero();
-  if (begin == end) return;
+  if (begin == end) {  // only held nodes: no compliance (every other path writes each block below)
+    column.setZero();
+    return;
+  }
+  loads_.setZero();
   for (int i = begin; i < end; ++i) {
     const Entry& e = by_contact_[i];
     loads_.middleRows<3>(6 * e.node) += e.weight * frames[contact].transpose();  // H_c^T

@@ -137,7 +137,11 @@ void IndexPreviousContacts(SimData* data) {
 // contacts that carried a force in the last step (`warm`), taken here twice
 // over, plus a few new ones. Most contacts within the alarm distance carry
 // none (5 % of 400 in the five-coil embolization's last coil, 30 % in the
-// sphere-3d deployment), so the columns pay where m is large.
+// sphere-3d deployment), so the columns pay where m is large. The constants
+// were fitted before the block solve kept its pivots' inverses; since, W
+// whole costs about 40 ns a pair and a column's chain solve 10 us, both
+// lower in about the same ratio, and at 146 contacts in the sphere-3d coil
+// the two forms were measured to cost the same (docs/BENCHMARKS.md).
 bool FormByParts(int m, int warm, int nodes) {
   constexpr double kWholePerPairS = 60e-9;  // s
   constexpr double kColumnPerNodeS = 0.22e-6;  // s
