@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "physics/contact_response.h"
 #include "physics/geometry.h"
@@ -49,7 +52,7 @@ double SignedWallDistance(const WallModel& wall, const WallCandidates& candidate
   int triangle = -1;
   TriangleFeature feature = TriangleFeature::kFace;
   for (int i = 0; i < candidates.count; ++i) {
-    if (candidates.bound_m[i] - candidates.slack_m >= nearest) continue;
+    if (candidates.bound_m[i] - candidates.slack_m >= nearest) break;  // in order of bound: no nearer one follows
     const int f = candidates.triangle[i];
     if (grid.PlaneDistance(f, x) >= nearest) continue;
     const double limit = nearest + grid.sphere_radius(f);
@@ -98,7 +101,7 @@ constexpr int kDepthSamples = 8;  // intervals along the segment (63 um for a 0.
 // than it needs, and takes them again in later steps while the segment has
 // moved less (a Verlet list; the gathering was the largest part of the
 // detection).
-constexpr double kCandidateSkinM = 50e-6;  // m
+constexpr double kCandidateSkinM = 100e-6;  // m
 
 }  // namespace
 
@@ -110,28 +113,21 @@ WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidate
   const auto& v = wall.mesh().vertices_m;
   const double* bound = candidates.bound_m;
   const double slack = candidates.slack_m;
-  int first = -1;
+  const WallGrid& grid = wall.grid();
   for (int i = 0; i < candidates.count; ++i) {
-    if (first < 0 || bound[i] < bound[first]) first = i;
-  }
-  auto measure = [&](int f) {
+    if (bound[i] - slack >= nearest) break;  // in order of bound: no nearer one follows
+    const int f = candidates.triangle[i];
+    // A bound taken elsewhere is looser by the slack: the one here first.
+    if (i > 0 && slack > 0.0 &&
+        grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest) {
+      continue;
+    }
     const Eigen::Vector3i& t = wall.mesh().triangles[f];
     const SegmentTriangleClosest c = ClosestSegmentTriangle(p, q, v[t[0]], v[t[1]], v[t[2]]);
-    if (c.distance >= nearest) return;
+    if (c.distance >= nearest) continue;
     nearest = c.distance;
     best = c;
     out.triangle = f;
-  };
-  if (first >= 0) measure(candidates.triangle[first]);
-  const WallGrid& grid = wall.grid();
-  for (int i = 0; i < candidates.count; ++i) {
-    if (i == first || bound[i] - slack >= nearest) continue;
-    const int f = candidates.triangle[i];
-    // A bound taken elsewhere is looser by the slack: the one here first.
-    if (slack > 0.0 && grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest) {
-      continue;
-    }
-    measure(f);
   }
   if (out.triangle < 0) return out;
   const Vec3& pseudo_normal = wall.FeatureNormal(out.triangle, best.feature);
@@ -165,12 +161,16 @@ WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidate
 WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
                           double radius, double reach) {
   const WallGrid& grid = wall.grid();
-  std::vector<double> bounds(candidates.size());
+  std::vector<std::pair<double, int>> ordered(candidates.size());
   for (size_t i = 0; i < candidates.size(); ++i) {
     const int f = candidates[i];
-    bounds[i] = grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q));
+    ordered[i] = {grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)), f};
   }
-  return NearestWall(wall, Candidates(candidates, bounds), p, q, radius, reach);
+  std::sort(ordered.begin(), ordered.end());
+  std::vector<int> triangles(ordered.size());
+  std::vector<double> bounds(ordered.size());
+  for (size_t i = 0; i < ordered.size(); ++i) std::tie(bounds[i], triangles[i]) = ordered[i];
+  return NearestWall(wall, Candidates(triangles, bounds), p, q, radius, reach);
 }
 
 double WallGap(const SimModel& model, SimData* data, int element, int max_triangles, double reach_m,

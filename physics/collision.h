@@ -43,7 +43,9 @@ struct WallProximity {
 // The candidate triangles of a segment with a lower bound of each one's
 // distance to it (WallGrid::LowerBound), possibly taken where the segment
 // was before: `slack_m` is how far its ends have moved since (every point of
-// it moved no farther, so bound - slack still bounds the distance).
+// it moved no farther, so bound - slack still bounds the distance). In
+// ascending order of bound (WallQuery::CandidateTriangles' order), so that
+// a search stops at the first bound beyond its nearest distance.
 struct WallCandidates {
   const int* triangle = nullptr;
   const double* bound_m = nullptr;  // m, per candidate
@@ -52,13 +54,13 @@ struct WallCandidates {
 };
 // `reach_m`: the candidates are all the triangles within this distance of
 // the segment (samples of the axis farther than it from every candidate are
-// not trusted). The candidate with the smallest bound is measured first, the
-// others only where their bound is below the nearest distance so far: exact
-// up to the choice among tied triangles (those sharing the nearest edge or
-// vertex).
+// not trusted). The candidates are measured in their order (of bound) until
+// a bound reaches the nearest distance so far: exact up to the choice among
+// tied triangles (those sharing the nearest edge or vertex).
 WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidates, const Vec3& p, const Vec3& q,
                           double radius_m, double reach_m);
-// The same over a plain list (the bounds computed here; allocates: for checks and tests).
+// The same over a plain list in any order (the bounds computed and sorted
+// here; allocates: for checks and tests).
 WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
                           double radius_m, double reach_m);
 

@@ -91,6 +91,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
                                                  model.wall ? model.wall->mesh().triangles.size() : 0));
   d.candidate_bounds_m.clear();
   d.candidate_bounds_m.reserve(d.candidate_triangles.capacity());
+  d.wall_query.Reserve(d.candidate_triangles.capacity());
   d.pairs.clear();
   d.obstacle_segments.clear();
   for (int c = 0; c < static_cast<int>(d.coils.size()); ++c) {

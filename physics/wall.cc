@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <tuple>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace coilsim::physics {
 
@@ -82,6 +85,7 @@ const Vec3& WallModel::FeatureNormal(int triangle, TriangleFeature feature) cons
 struct WallQuery::Impl {
   std::vector<uint32_t> stamp;
   uint32_t stamp_value = 0;
+  std::vector<std::pair<double, int>> ordered;  // (bound, triangle), for the sort
 };
 
 WallQuery::WallQuery() : impl_(std::make_unique<Impl>()) {}
@@ -89,9 +93,22 @@ WallQuery::~WallQuery() = default;
 WallQuery::WallQuery(WallQuery&&) noexcept = default;
 WallQuery& WallQuery::operator=(WallQuery&&) noexcept = default;
 
+void WallQuery::Reserve(size_t count) { impl_->ordered.reserve(count); }
+
 void WallQuery::CandidateTriangles(const WallModel& wall, const Vec3& p, const Vec3& q, double radius_m,
                                    int max_count, std::vector<int>* out, std::vector<double>* bounds_m) {
+  const size_t first = out->size();
+  const size_t first_bound = bounds_m != nullptr ? bounds_m->size() : 0;
   wall.grid().Query(p, q, radius_m, max_count, &impl_->stamp, &impl_->stamp_value, out, bounds_m);
+  if (bounds_m == nullptr) return;
+  // In ascending order of bound (ties by index: the order is reproducible),
+  // so that NearestWall stops at the first bound beyond its nearest distance.
+  // The scratch grows to the longest list once, then is reused.
+  std::vector<std::pair<double, int>>& ordered = impl_->ordered;
+  ordered.clear();
+  for (size_t i = first; i < out->size(); ++i) ordered.emplace_back((*bounds_m)[first_bound + i - first], (*out)[i]);
+  std::sort(ordered.begin(), ordered.end());
+  for (size_t i = 0; i < ordered.size(); ++i) std::tie((*bounds_m)[first_bound + i], (*out)[first + i]) = ordered[i];
 }
 
 double WindingNumber(const WallMesh& mesh, const Vec3& p) {

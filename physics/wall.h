@@ -6,6 +6,7 @@
 // the wall's compliance parameters (paper eq. 5). Queries return candidate
 // triangles near a segment; the exact distance is computed by
 // physics/geometry.h.
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -86,9 +87,13 @@ class WallQuery {
   // Indices of the triangles of `wall` that come within `radius_m` of the
   // segment (p, q), appended to `out`, at most `max_count`; `bounds_m`
   // (optional): a lower bound of each one's distance to the segment
-  // (WallGrid::LowerBound), in the same order.
+  // (WallGrid::LowerBound), in the same order; with bounds, the appended
+  // candidates are in ascending order of bound (ties by index).
   void CandidateTriangles(const WallModel& wall, const Vec3& p, const Vec3& q, double radius_m, int max_count,
                           std::vector<int>* out, std::vector<double>* bounds_m = nullptr);
+  // Room for lists of up to `count` candidates (the sort's scratch), so that
+  // queries within it do not allocate.
+  void Reserve(size_t count);
 
  private:
   struct Impl;
