@@ -386,6 +386,16 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
     }
     const Vec3& p0 = start.x_m[k];
     const Vec3& q0 = start.x_m[k + 1];
+    // The boxes overlap; the bounding spheres rule out most such pairs (the
+    // chain's next-but-one segments, turns crossing at an angle) before the
+    // exact test: no point of the pair came nearer than the spheres' gap less
+    // how far each segment's ends moved (the gap below only widens by more).
+    {
+      const double moved = std::max((pose.x_m[k] - p0).norm(), (pose.x_m[k + 1] - q0).norm()) +
+                           std::max((op - op0).norm(), (oq - oq0).norm());
+      const double reach = 0.5 * ((q0 - p0).norm() + (oq0 - op0).norm()) + 2.0 * radius + moved + max_gap_m;
+      if ((0.5 * (p0 + q0 - op0 - oq0)).squaredNorm() > reach * reach) continue;
+    }
     const SegmentSegmentClosest ss = ClosestSegmentSegment(p0, q0, op0, oq0);
     // Where the two axes are nearly parallel (neighbouring turns of a coil
     // lying side by side), the closest points are not unique: one contact at

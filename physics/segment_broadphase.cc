@@ -4,17 +4,34 @@
 #include <cstdint>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision_object.h>
 
 namespace coilsim::physics {
 
+namespace {
+
+// A collision object whose world box is set directly: a capsule's exact box
+// (its end points' box grown by the radius) is cheaper to form and tighter
+// than the box FCL derives from a capsule shape and a rotation (a rotated
+// local box, up to the radius too wide on each side for a skew segment), and
+// the tree reads nothing else of it (no narrow phase runs on it).
+class BoxObject : public fcl::CollisionObjectd {
+ public:
+  explicit BoxObject(const std::shared_ptr<fcl::CollisionGeometryd>& shape) : fcl::CollisionObjectd(shape) {}
+  void SetBox(const Vec3& lo, const Vec3& hi) {
+    aabb.min_ = lo;
+    aabb.max_ = hi;
+  }
+};
+
+}  // namespace
+
 struct SegmentBroadphase::Impl {
-  std::vector<std::shared_ptr<fcl::Capsuled>> shapes;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::shared_ptr<fcl::Sphered> shape;  // a placeholder: the boxes are set directly
+  std::vector<std::unique_ptr<BoxObject>> objects;
   std::vector<uint8_t> registered;
   fcl::DynamicAABBTreeCollisionManagerd manager;
-  bool dirty = true;
 };
 
 SegmentBroadphase::SegmentBroadphase() : impl_(std::make_unique<Impl>()) {}
@@ -24,12 +41,11 @@ SegmentBroadphase& SegmentBroadphase::operator=(SegmentBroadphase&&) noexcept = 
 
 void SegmentBroadphase::Resize(int count) {
   impl_ = std::make_unique<Impl>();
-  impl_->shapes.resize(count);
+  impl_->shape = std::make_shared<fcl::Sphered>(1e-4);
   impl_->objects.resize(count);
   impl_->registered.assign(count, 0);
   for (int i = 0; i < count; ++i) {
-    impl_->shapes[i] = std::make_shared<fcl::Capsuled>(1e-4, 1e-4);
-    impl_->objects[i] = std::make_unique<fcl::CollisionObjectd>(impl_->shapes[i], fcl::Transform3d::Identity());
+    impl_->objects[i] = std::make_unique<BoxObject>(impl_->shape);
     impl_->objects[i]->setUserData(reinterpret_cast<void*>(static_cast<intptr_t>(i)));
   }
 }
@@ -43,20 +59,10 @@ void SegmentBroadphase::Set(int id, const Vec3& p, const Vec3& q, double radius_
     }
     return;
   }
-  const Vec3 axis = q - p;
-  const double length = std::max(axis.norm(), 1e-12);
-  s.shapes[id]->radius = radius_m;
-  s.shapes[id]->lz = length;
-  s.shapes[id]->computeLocalAABB();
-  fcl::Transform3d pose = fcl::Transform3d::Identity();
-  pose.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), axis / length).toRotationMatrix();
-  pose.translation() = 0.5 * (p + q);
-  s.objects[id]->setTransform(pose);
-  s.objects[id]->computeAABB();
+  s.objects[id]->SetBox(p.cwiseMin(q).array() - radius_m, p.cwiseMax(q).array() + radius_m);
   if (!s.registered[id]) {
     s.manager.registerObject(s.objects[id].get());
     s.registered[id] = 1;
-    s.dirty = true;
   }
 }
 
@@ -74,12 +80,10 @@ bool CollectPair(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data)
 
 void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs) {
   Impl& s = *impl_;
-  if (s.dirty) {
-    s.manager.setup();
-    s.dirty = false;
-  } else {
-    s.manager.update();
-  }
+  // update() takes every object's box into its node, refits and balances.
+  // (setup() alone, once called, does nothing more: it left the other boxes
+  // where the last detection put them in a step where a segment was shown.)
+  s.manager.update();
   s.manager.collide(pairs, CollectPair);
 }
 

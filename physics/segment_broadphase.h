@@ -1,8 +1,8 @@
 #pragma once
-// The coil-coil broad phase: an FCL dynamic AABB tree over capsules (the
-// active coil's segments, then the detached coils' as fixed obstacles),
-// updated each detection; physics/collision.h takes the overlapping pairs
-// to the exact segment-segment test.
+// The coil-coil broad phase: an FCL dynamic AABB tree over the capsules'
+// exact boxes (the active coil's segments, then the detached coils' as fixed
+// obstacles), updated each detection; physics/collision.h takes the
+// overlapping pairs to the exact segment-segment test.
 #include <memory>
 #include <utility>
 #include <vector>
@@ -21,7 +21,8 @@ class SegmentBroadphase {
 
   // Sizes the tree for `count` segments (outside the step).
   void Resize(int count);
-  // Places segment `id` as a capsule (p, q, radius); `active` = false hides it.
+  // Places segment `id` as a capsule (p, q, radius), as its box (the ends'
+  // box grown by the radius); `active` = false hides it.
   // Showing a hidden segment registers it with the tree, which allocates
   // (FCL's node and table entry): a step where a segment leaves the
   // catheter does (tests/physics/step_allocation_test.cc).
