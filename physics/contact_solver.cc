@@ -177,6 +177,31 @@ double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   return std::sqrt(sum) / (1.0 + q.norm());
 }
 
+namespace {
+
+// NaturalMapResidual's value where it is at most `tolerance`; otherwise
+// some value above it (the sum stops once its terms, each >= 0, pass the
+// tolerance). The sweeps only ask which side it lies on: they make the same
+// decisions as with the whole sum, which most sweeps need only a few
+// contacts of. `scale`: 1 + |q|. A NaN never passes the test: it reaches
+// the end of the sum, and the result.
+double ResidualOrAbove(const Eigen::Ref<const Eigen::VectorXd>& mu, const Eigen::Ref<const Eigen::VectorXd>& r,
+                       const Eigen::Ref<const Eigen::VectorXd>& u, double scale, double tolerance) {
+  const double limit = tolerance * scale * tolerance * scale * (1.0 + 1e-9);  // above the round-off of the test
+  double sum = 0.0;
+  for (Eigen::Index c = 0; c < mu.size(); ++c) {
+    const V3 rc = r.segment<3>(3 * c);
+    const V3 uc = u.segment<3>(3 * c);
+    const double m = mu[c];
+    const V3 modified(uc[0] + m * uc.tail<2>().norm(), uc[1], uc[2]);
+    sum += (rc - ProjectOntoCone(rc - modified, m)).squaredNorm();
+    if (sum > limit) break;
+  }
+  return std::sqrt(sum) / scale;
+}
+
+}  // namespace
+
 double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::VectorXd& r, const Eigen::VectorXd& u) {
   return NaturalMapResidual(problem.q, problem.mu, r, u);
 }
@@ -257,7 +282,10 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
     factors[c].compute(diagonal[c]);
   }
   w.Displacements(q, r, u);
-  stats.residual = NaturalMapResidual(q, mu, r, u);
+  const double scale = 1.0 + q.norm();
+  // Inside the loop the residual is exact only at or below the tolerance
+  // (ResidualOrAbove); after it, the whole sum is taken.
+  stats.residual = ResidualOrAbove(mu, r, u, scale, params.tolerance);
   while (stats.residual > params.tolerance && stats.iterations < params.max_iterations) {
     for (Eigen::Index c = 0; c < m; ++c) {
       const M3& a = diagonal[c];
@@ -274,7 +302,7 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
     ++stats.iterations;
     // Recompute u from scratch now and then so round-off does not drift.
     if (stats.iterations % 50 == 0) w.Displacements(q, r, u);
-    stats.residual = NaturalMapResidual(q, mu, r, u);
+    stats.residual = ResidualOrAbove(mu, r, u, scale, params.tolerance);
     if (!std::isfinite(stats.residual)) {
       stats.status = ContactSolverStatus::kNonFinite;
       return stats;
