@@ -399,11 +399,11 @@ def main():
     add("")
     rows = gbench_rows(load_json(os.path.join(bench, "contacts.json")))
     if rows:
-        add("| benchmark | median step | counters |")
+        add("| benchmark | median time | counters |")
         add("|---|---|---|")
         for name, t, unit, b in rows:
             counters = ", ".join(f"{k} {v:.0f}" for k, v in b.items()
-                                 if k in ("contacts", "deployed_mm", "wall", "self", "passes"))
+                                 if k in ("contacts", "deployed_mm", "wall", "self", "passes", "sweeps"))
             add(f"| `{name}` | {t:.3f} {unit} | {counters} |")
     else:
         add("Not measured (no contacts.json).")

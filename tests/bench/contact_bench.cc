@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "physics/contact_solver.h"
 #include "physics/step.h"
 #include "server/case_file.h"
 
@@ -79,6 +80,36 @@ void BM_DenseSphereStep(benchmark::State& state) {
   TimeSteps(state, DeployedTo(500, static_cast<double>(state.range(0)), 50.0));
 }
 BENCHMARK(BM_DenseSphereStep)->Arg(50)->Arg(85)->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// The frictional Gauss-Seidel solve alone (physics/contact_solver.h) on the
+// W, q and mu of one main solve of the sphere case at 80 mm (the state
+// BM_SphereStep/80 left; one more step taken with W formed whole and no
+// passes, so that the step's storage holds them, scaled as the solver sees
+// them), from a cold start (the step warm-starts it from the last step's
+// forces, and takes fewer sweeps). The time a sweep costs is the time over
+// the sweeps it reports.
+void BM_GaussSeidel(benchmark::State& state) {
+  Deployed& d = DeployedTo(200, 80.0, 10.0);
+  physics::SimModel model = d.c.model;
+  model.contact.projection_passes = 0;
+  model.contact.compliance_form = physics::ComplianceForm::kWhole;
+  physics::Step(model, d.input, &d.data);
+  const int m = static_cast<int>(d.data.contacts.size());
+  const double length_scale = model.coils[d.data.active_coil].spec.primary_diameter_m;
+  const Eigen::MatrixXd w = d.data.contact_w.topLeftCorner(3 * m, 3 * m);
+  const Eigen::VectorXd q = d.data.contact_q.head(3 * m) / length_scale;
+  const Eigen::VectorXd mu = d.data.contact_mu.head(m);
+  Eigen::VectorXd r(3 * m), u(3 * m);
+  int sweeps = 0;
+  for (auto _ : state) {
+    r.setZero();
+    sweeps = physics::SolveContacts(w, q, mu, model.contact.solver, r, u).iterations;
+    benchmark::DoNotOptimize(r.data());
+  }
+  state.counters["contacts"] = m;
+  state.counters["sweeps"] = sweeps;
+}
+BENCHMARK(BM_GaussSeidel)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace coilsim
