@@ -341,16 +341,74 @@ Seventh day (Eigen's general kernels out of the 6 x 6 and 12 x 12 products; bina
   Over the sphere-3d deployment (run beside the old binary): passes 1.91 -> 0.84 a step, but contacts 73 ->
   118 on average, Gauss-Seidel 27 -> 46 sweeps, solve 0.51 -> 2.6 ms, median step 2.05 -> 2.67 ms.
 
-What is left: at the median (about 60 contacts) the step is about 0.24 ms of free motion, then about
-equal shares of detection, passes, compliance and solve (the stage table above). The passes exist because the free motion
-carries the coil far from where the contacts leave it (above): surfaces it moved apart are no contacts
-of the main solve, and get a frictionless normal correction when the correction brings them back. Carrying
-the contact forces into the free motion removes most passes but, measured, costs more in the solve than it
-saves; so does keeping a loaded segment's wall contact (seventh day). Where many contacts carry a force (the sphere-3d tail, the dense 500-beam coil) the dense
-Gauss-Seidel (O(m) per update of a contact's force) and the compliance (O(m^2) pairs) remain; W by parts
-removes the compliance only where few contacts carry a force. Reaching 1 ms at the 200-beam median would
-need fewer passes without more contacts, and a cheaper detection.
-The five-coil embolization needs detached coils that move."""
+Eighth day (the detection's inner loops; binaries run in turn):
+
+- **Wall candidates in order of their bound.** Counted (temporary counters, not kept): a step made about
+  164 NearestWall calls over about 125 candidates each, and each call scanned its list twice (for the
+  smallest bound, then for every bound below the nearest distance), for 2 exact tests a call. The grid
+  query now hands its list over sorted by bound (ties by index), and NearestWall and the depth samples
+  stop at the first bound beyond the nearest distance. The list's skin was measured again with sorted
+  lists (50, 100, 200 um): 100 um was fastest (a longer list now costs little; 200 um made the queries
+  dearer). Same state could not be had (the order changes which of two tied triangles is taken, and the
+  trajectory with it), so: `coilsim_step_profile server/cases/sphere-3d.json 50 400 20`, three runs in
+  turn, median step 1.45 -> 1.33 ms, passes 0.54 -> 0.47 ms.
+- **The coil-coil broad phase on exact boxes.** `SegmentBroadphase::Set` gave FCL a capsule shape and a
+  rotation (`Quat::FromTwoVectors`, the capsule's local box rotated): a box up to a radius too wide each
+  side for a skew segment, and about 4 % of the samples. It now sets each object's world box directly (the
+  ends' box grown by the radius). A test of two segments' bounding spheres now comes before the exact
+  segment-segment test (the chain's next-but-one segments and turns crossing at an angle overlap by box
+  only). Same runs: median 1.33 -> 1.23 ms, detection 0.36 -> 0.32, passes 0.47 -> 0.39 ms.
+  - **Bug found by the new test.** In a detection where a segment had just been shown (left the
+    catheter), the broad phase called FCL's `setup()` instead of `update()`; once called, `setup()` does
+    nothing, so the other segments' boxes stayed where the last detection had left them (without this
+    step's free displacement). `update()` now runs every time.
+    `SegmentBroadphase.PairsAreTheOverlappingCapsuleBoxes` compares the pairs with brute force over exact
+    boxes after moves and hide/show, and checks that every pair of touching capsules is among them; it
+    failed on the old update logic.
+- **The sweeps' residual stops summing once it passes the tolerance.** Its terms are >= 0, so the sweeps
+  make the same decisions (the whole h = 1 ms sphere-3d timeline is the same to the bit in every
+  non-timing column); after the loop the whole sum is still taken. At 58 contacts, same state: solve
+  0.131 -> 0.110 ms.
+- **`BM_GaussSeidel`** (new, above): the frictional solve alone on the W, q and mu of one main solve of
+  the sphere case at 80 mm, from a cold start: 162 contacts, 26 sweeps, about 35 us a sweep.
+- **Where the main solve leaves the overlaps** (temporary counters over 7000 steps from 30 mm, not kept):
+  after the main correction, 62 % of the contacts overlapping by more than the 1 um tolerance are on
+  segments that were not among the main solve's contacts (within one element), with overlaps of 22 um
+  at the median and 84 um at p90; those in the main set overlap by 5 um at the median. Every step of
+  that run needed at least one pass. This is the fourth day's finding again: the free motion swings
+  segments the main solve does not hold.
+- **Tried and not kept.**
+  - Taking a kept list where its nearest triangle lies within its reach, whatever the free motion's
+    displacement (exact by construction, and checked: the contacts of 3001 sphere-3d steps equal those of
+    fresh queries). It removed most re-queries, but the detection did not get cheaper (median 0.263 /
+    0.270 ms), and the trajectory it led to had a p99 of 10 ms (one trajectory: not a verdict, no gain).
+  - Dropping from the grid query the triangles whose bound lies beyond the reach (shorter lists). The
+    survey's choice of a deep query relies on finding a triangle a little beyond the reach:
+    `DetectCollisions.APassFindsASegmentThrownFarBehindTheWall` failed (0.33 against 0.83 mm). Kept as
+    it was; the survey's reliance is noted under what is left.
+  - One product for the carry of all rows in W's gathering (Eigen's GEMM of (3 m_active) x 6 by 6 x 6):
+    `BM_ContactCompliance` 693 -> 706 us at 200 contacts, 6950 -> 6749 at 500: within the noise.
+  - The Gauss-Seidel column update as one pass over u (three columns at once) instead of Eigen's
+    matrix-vector kernel: 31 -> 41 us a sweep in `BM_GaussSeidel` (a state 4 % larger: the setup runs the
+    solver too).
+  - Passes taking every contact within 10 or 50 um, not 1 um (the fourth day's 5 and 20 um again, on this
+    code): passes 2.46 -> 1.92 / 1.82 a step, but their time 0.50 -> 0.54 / 0.74 ms.
+
+What is left: at the median (about 60 contacts) the step is about 0.23 ms of free motion, then about
+0.2-0.3 ms each of detection, passes, compliance, and less of solve (the stage table above). The passes exist
+because the free motion carries the coil far from where the contacts leave it (fourth and eighth days):
+surfaces it moved apart are no contacts of the main solve, and get a frictionless normal correction when the
+correction brings them back. Carrying the contact forces into the free motion removes most passes but,
+measured, costs more in the solve than it saves; so does keeping a loaded segment's wall contact (seventh
+day), and so does a wider band for the passes' contacts (fourth and eighth days). Where many contacts carry
+a force (the sphere-3d tail, the dense 500-beam coil) the dense Gauss-Seidel (O(m) per update of a contact's
+force) and the compliance (O(m^2) pairs) remain; W by parts removes the compliance only where few contacts
+carry a force. Reaching 1 ms at the 200-beam median would need fewer passes without more contacts; the p99
+is the tail of the deployment (120-160 contacts, 3.5-4.5 ms at its median), where the solve and W dominate.
+The penetration survey decides whether to look deep behind the wall from a first query within the alarm
+distance, which finds a segment lying wholly behind the wall only within about a triangle's size beyond
+that reach (its candidates' bounding spheres); a segment thrown farther than that would go unreported by
+the survey (the step's own passes reach as far as the segment travelled). The five-coil embolization needs detached coils that move."""
 
 
 def main():
