@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace coilsim::physics {
@@ -164,30 +165,13 @@ Eigen::Vector3d ProjectOntoCone(const Eigen::Vector3d& x, double mu) {
   return p;
 }
 
-double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& mu,
-                          const Eigen::Ref<const Eigen::VectorXd>& r, const Eigen::Ref<const Eigen::VectorXd>& u) {
-  double sum = 0.0;
-  for (Eigen::Index c = 0; c < mu.size(); ++c) {
-    const V3 rc = r.segment<3>(3 * c);
-    const V3 uc = u.segment<3>(3 * c);
-    const double m = mu[c];
-    const V3 modified(uc[0] + m * uc.tail<2>().norm(), uc[1], uc[2]);
-    sum += (rc - ProjectOntoCone(rc - modified, m)).squaredNorm();
-  }
-  return std::sqrt(sum) / (1.0 + q.norm());
-}
-
 namespace {
 
-// NaturalMapResidual's value where it is at most `tolerance`; otherwise
-// some value above it (the sum stops once its terms, each >= 0, pass the
-// tolerance). The sweeps only ask which side it lies on: they make the same
-// decisions as with the whole sum, which most sweeps need only a few
-// contacts of. `scale`: 1 + |q|. A NaN never passes the test: it reaches
-// the end of the sum, and the result.
-double ResidualOrAbove(const Eigen::Ref<const Eigen::VectorXd>& mu, const Eigen::Ref<const Eigen::VectorXd>& r,
-                       const Eigen::Ref<const Eigen::VectorXd>& u, double scale, double tolerance) {
-  const double limit = tolerance * scale * tolerance * scale * (1.0 + 1e-9);  // above the round-off of the test
+// The natural map's squared norm, contact by contact, until the sum passes
+// `limit` (its terms are >= 0: a sum that passed it stays above it). A NaN
+// never passes the test: it reaches the end of the sum, and the result.
+double NaturalMapSquaredSum(const Eigen::Ref<const Eigen::VectorXd>& mu, const Eigen::Ref<const Eigen::VectorXd>& r,
+                            const Eigen::Ref<const Eigen::VectorXd>& u, double limit) {
   double sum = 0.0;
   for (Eigen::Index c = 0; c < mu.size(); ++c) {
     const V3 rc = r.segment<3>(3 * c);
@@ -197,10 +181,25 @@ double ResidualOrAbove(const Eigen::Ref<const Eigen::VectorXd>& mu, const Eigen:
     sum += (rc - ProjectOntoCone(rc - modified, m)).squaredNorm();
     if (sum > limit) break;
   }
-  return std::sqrt(sum) / scale;
+  return sum;
+}
+
+// NaturalMapResidual's value where it is at most `tolerance`; otherwise
+// some value above it. The sweeps only ask which side it lies on: they make
+// the same decisions as with the whole sum, which most sweeps need only a
+// few contacts of. `scale`: 1 + |q|.
+double ResidualOrAbove(const Eigen::Ref<const Eigen::VectorXd>& mu, const Eigen::Ref<const Eigen::VectorXd>& r,
+                       const Eigen::Ref<const Eigen::VectorXd>& u, double scale, double tolerance) {
+  const double limit = tolerance * scale * tolerance * scale * (1.0 + 1e-9);  // above the round-off of the test
+  return std::sqrt(NaturalMapSquaredSum(mu, r, u, limit)) / scale;
 }
 
 }  // namespace
+
+double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& mu,
+                          const Eigen::Ref<const Eigen::VectorXd>& r, const Eigen::Ref<const Eigen::VectorXd>& u) {
+  return std::sqrt(NaturalMapSquaredSum(mu, r, u, std::numeric_limits<double>::infinity())) / (1.0 + q.norm());
+}
 
 double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::VectorXd& r, const Eigen::VectorXd& u) {
   return NaturalMapResidual(problem.q, problem.mu, r, u);
