@@ -495,16 +495,41 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data) {
   const int n = cm.element_count;
   auto free_segment = [&](int k) { return !(coil.held[k] && coil.held[k + 1]); };
   if (model.wall) {
+    // Every triangle near the segment, not the step's capped candidate list;
+    // where the axis reaches the undeformed wall (gap <= -d/2), every
+    // triangle within 1 mm, so that a deep point is measured too. (The
+    // choice is made on the undeformed wall: the indentation can bring a
+    // segment whose axis lies behind it back to a gap above -d/2.)
+    const double near_reach = radius + model.contact.alarm_distance_m;
+    std::vector<double> near_gap(n, std::numeric_limits<double>::infinity());  // the survey may allocate
+    std::vector<char> deep(n, 0);
     for (int k = 0; k < n; ++k) {
       if (!free_segment(k)) continue;
-      // Every triangle near the segment, not the step's capped candidate
-      // list; where the axis reaches the undeformed wall (gap <= -d/2), every
-      // triangle within 1 mm, so that a deep point is measured too.
-      // (The choice is made on the undeformed wall: the indentation can bring
-      // a segment whose axis lies behind it back to a gap above -d/2.)
-      const double reach = WallGap(model, data, k, kSurveyTriangles, radius + model.contact.alarm_distance_m) <= -radius
-                               ? radius + kSurveyReach
-                               : radius + model.contact.alarm_distance_m;
+      near_gap[k] = WallGap(model, data, k, kSurveyTriangles, near_reach);
+      deep[k] = near_gap[k] <= -radius;
+    }
+    // A segment near no triangle lies wholly on one side of the wall, the
+    // side of its nodes, and so does a run of such segments along the coil.
+    // The run can lie behind the wall only if a segment bounding it reaches
+    // behind it (its axis crosses the wall there, and a sample of it lies
+    // behind within the reach): the run is then measured deep too. Without
+    // this, a segment thrown wholly behind the wall by more than the reach
+    // (and a triangle's size) went unreported. Held segments (in the
+    // catheter, in the lumen) bound a run as inside.
+    for (int k = 0; k < n;) {
+      if (!free_segment(k) || std::isfinite(near_gap[k])) {
+        ++k;
+        continue;
+      }
+      int end = k;
+      while (end < n && free_segment(end) && !std::isfinite(near_gap[end])) ++end;
+      const bool behind = (k > 0 && deep[k - 1]) || (end < n && deep[end]);
+      for (int j = k; j < end; ++j) deep[j] = behind;
+      k = end;
+    }
+    for (int k = 0; k < n; ++k) {
+      if (!free_segment(k)) continue;
+      const double reach = deep[k] ? radius + kSurveyReach : near_reach;
       const double gap = WallGap(model, data, k, kSurveyTriangles, reach, /*with_indentation=*/true);
       if (-gap > out.max_wall_penetration_m) {
         out.max_wall_penetration_m = -gap;

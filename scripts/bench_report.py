@@ -405,10 +405,12 @@ a force (the sphere-3d tail, the dense 500-beam coil) the dense Gauss-Seidel (O(
 force) and the compliance (O(m^2) pairs) remain; W by parts removes the compliance only where few contacts
 carry a force. Reaching 1 ms at the 200-beam median would need fewer passes without more contacts; the p99
 is the tail of the deployment (120-160 contacts, 3.5-4.5 ms at its median), where the solve and W dominate.
-The penetration survey decides whether to look deep behind the wall from a first query within the alarm
-distance, which finds a segment lying wholly behind the wall only within about a triangle's size beyond
-that reach (its candidates' bounding spheres); a segment thrown farther than that would go unreported by
-the survey (the step's own passes reach as far as the segment travelled). The five-coil embolization needs detached coils that move."""
+After this run (commit after 049fccc, not in these tables): the penetration survey decided whether to look
+deep behind the wall from a first query within the alarm distance, which finds a segment lying wholly
+behind the wall only within about a triangle's size beyond that reach; a run of segments near no triangle
+is now measured deep when a segment bounding it reaches behind the wall
+(`SurveyPenetration.FindsASegmentWhollyBehindTheWall`). No run's figures change otherwise: the survey does
+not steer the step. The five-coil embolization needs detached coils that move."""
 
 
 def main():

@@ -326,6 +326,30 @@ TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
   EXPECT_NEAR(-deepest, survey.max_wall_penetration_m, 0.1e-3);
 }
 
+// The independent survey, for a coil whose tip segment lies wholly behind
+// the wall, 0.6 to 1.1 mm (farther than the survey's first query reaches,
+// and than a triangle's size beyond it: no triangle is near it), and whose
+// next segment crosses from 0.6 mm behind to the lumen. The tip's depth is
+// the deepest (1.1 mm + d/2); before, the survey saw no triangle near the tip
+// segment and reported the next one's 0.6 mm + d/2.
+TEST(SurveyPenetration, FindsASegmentWhollyBehindTheWall) {
+  const SimModel model = CoilInWall(RestShapeKind::kStraight, 5e-3, 10, 6e-3, BumpySphere(3e-3, 4, 0.0, 1));
+  ASSERT_TRUE(model.wall);
+  std::string error;
+  SimData data;
+  ASSERT_TRUE(MakeSimData(model, CatheterPose{}, &data, &error)) << error;
+  CoilData& c = data.coils[0];
+  for (auto& h : c.held) h = 0;
+  const double radius = 0.5 * model.coils[0].spec.primary_diameter_m;
+  for (int i = 0; i <= 10; ++i) c.pose.x_m[i] = Vec3(4.1e-3 - 0.5e-3 * i, 0.0, 0.0);  // wall at 3 mm
+  const PenetrationSurvey survey = SurveyPenetration(model, &data);
+  EXPECT_EQ(survey.worst_wall_element, 0);
+  EXPECT_NEAR(survey.max_wall_penetration_m, 1.1e-3 + radius, 20e-6);  // the icosphere lies within 20 um of the sphere
+  // The same coil inside the lumen, its tip 0.6 mm from the wall: nothing.
+  for (int i = 0; i <= 10; ++i) c.pose.x_m[i] = Vec3(2.4e-3 - 0.5e-3 * i, 0.0, 0.0);
+  EXPECT_EQ(SurveyPenetration(model, &data).max_wall_penetration_m, 0.0);
+}
+
 TEST(WallGrid, CountCapAndFarSegments) {
   const WallMesh mesh = BumpySphere(3e-3, 3, 0.0, 1);
   const auto wall = BuildWall(mesh);
