@@ -291,6 +291,16 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   EXPECT_GT(stale_lists, 300);
 }
 
+// A straight coil of 10 beams (5 mm) in the smooth 6 mm sphere (its wall
+// 3 mm from the centre), every node free (no catheter holds it).
+void FreeStraightCoilInSphere(SimModel* model, SimData* data) {
+  *model = CoilInWall(RestShapeKind::kStraight, 5e-3, 10, 6e-3, BumpySphere(3e-3, 4, 0.0, 1));
+  ASSERT_TRUE(model->wall);
+  std::string error;
+  ASSERT_TRUE(MakeSimData(*model, CatheterPose{}, data, &error)) << error;
+  for (auto& h : data->coils[0].held) h = 0;
+}
+
 // A projection pass after a large correction: segment 0 has been thrown
 // 0.2 to 0.7 mm behind the wall since the start of the step (the five-coil
 // embolization's fifth coil did this). The pass's detection, whose own
@@ -299,13 +309,10 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
 // query reaches that far (before, it found no triangle, or one without the
 // depth of the axis, and the coil stayed outside).
 TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
-  const SimModel model = CoilInWall(RestShapeKind::kStraight, 5e-3, 10, 6e-3, BumpySphere(3e-3, 4, 0.0, 1));
-  ASSERT_TRUE(model.wall);
-  std::string error;
+  SimModel model;
   SimData data;
-  ASSERT_TRUE(MakeSimData(model, CatheterPose{}, &data, &error)) << error;
+  ASSERT_NO_FATAL_FAILURE(FreeStraightCoilInSphere(&model, &data));
   CoilData& c = data.coils[0];
-  for (auto& h : c.held) h = 0;
   // The start of the step: a chord well inside the sphere, segment 0 at
   // 2.7 mm from the centre, 0.3 mm from the wall.
   for (int i = 0; i <= 10; ++i) c.pose.x_m[i] = Vec3(2.7e-3 - 0.5e-3 * i, 0.0, 0.0);
@@ -333,13 +340,10 @@ TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
 // the deepest (1.1 mm + d/2); before, the survey saw no triangle near the tip
 // segment and reported the next one's 0.6 mm + d/2.
 TEST(SurveyPenetration, FindsASegmentWhollyBehindTheWall) {
-  const SimModel model = CoilInWall(RestShapeKind::kStraight, 5e-3, 10, 6e-3, BumpySphere(3e-3, 4, 0.0, 1));
-  ASSERT_TRUE(model.wall);
-  std::string error;
+  SimModel model;
   SimData data;
-  ASSERT_TRUE(MakeSimData(model, CatheterPose{}, &data, &error)) << error;
+  ASSERT_NO_FATAL_FAILURE(FreeStraightCoilInSphere(&model, &data));
   CoilData& c = data.coils[0];
-  for (auto& h : c.held) h = 0;
   const double radius = 0.5 * model.coils[0].spec.primary_diameter_m;
   for (int i = 0; i <= 10; ++i) c.pose.x_m[i] = Vec3(4.1e-3 - 0.5e-3 * i, 0.0, 0.0);  // wall at 3 mm
   const PenetrationSurvey survey = SurveyPenetration(model, &data);
