@@ -169,7 +169,7 @@ namespace {
 
 // The natural map's squared norm, contact by contact, until the sum passes
 // `limit` (its terms are >= 0: a sum that passed it stays above it). A NaN
-// never passes the test: it reaches the end of the sum, and the result.
+// term never passes the test; one after the stop is caught by the caller.
 double NaturalMapSquaredSum(const Eigen::Ref<const Eigen::VectorXd>& mu, const Eigen::Ref<const Eigen::VectorXd>& r,
                             const Eigen::Ref<const Eigen::VectorXd>& u, double limit) {
   double sum = 0.0;
@@ -191,7 +191,12 @@ double NaturalMapSquaredSum(const Eigen::Ref<const Eigen::VectorXd>& mu, const E
 double ResidualOrAbove(const Eigen::Ref<const Eigen::VectorXd>& mu, const Eigen::Ref<const Eigen::VectorXd>& r,
                        const Eigen::Ref<const Eigen::VectorXd>& u, double scale, double tolerance) {
   const double limit = tolerance * scale * tolerance * scale * (1.0 + 1e-9);  // above the round-off of the test
-  return std::sqrt(NaturalMapSquaredSum(mu, r, u, limit)) / scale;
+  const double sum = NaturalMapSquaredSum(mu, r, u, limit);
+  // Stopped early, the sum has not seen every contact: a non-finite force or
+  // displacement among the rest still makes the residual NaN, as the whole
+  // sum would.
+  if (sum > limit && !(r.allFinite() && u.allFinite())) return std::numeric_limits<double>::quiet_NaN();
+  return std::sqrt(sum) / scale;
 }
 
 }  // namespace

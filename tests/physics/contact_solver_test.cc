@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace coilsim::physics {
 namespace {
 
@@ -91,6 +94,23 @@ TEST(ContactSolver, TwoCoupledContacts) {
   EXPECT_LT(u.head<3>().norm(), 1e-10);
   EXPECT_EQ(s.sticking, 1);
   EXPECT_EQ(s.open, 1);
+}
+
+// The sweeps' residual test stops summing once it passes the tolerance; a
+// non-finite displacement at a later contact (here a NaN entry of W, seen
+// through the cold start's W r) must still make the residual NaN, as the
+// whole sum does: no sweep runs on it, and the solve does not converge.
+TEST(ContactSolver, ANonFiniteDisplacementAfterTheStopIsStillSeen) {
+  Eigen::MatrixXd w = Eigen::MatrixXd::Identity(9, 9);
+  w(6, 3) = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd q(9);
+  q << -0.1, 0.0, 0.0, 0.05, 0.0, 0.0, 0.05, 0.0, 0.0;  // the first contact alone passes the tolerance
+  const Eigen::VectorXd mu = Eigen::VectorXd::Constant(3, 0.3);
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(9), u(9);
+  const ContactSolverStats stats = SolveContacts(w, q, mu, ContactSolverParams{1e-3, 500}, r, u);
+  EXPECT_EQ(stats.iterations, 0);
+  EXPECT_TRUE(std::isnan(stats.residual));
+  EXPECT_NE(stats.status, ContactSolverStatus::kConverged);
 }
 
 TEST(ContactSolver, ConeProjection) {

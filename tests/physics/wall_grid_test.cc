@@ -335,10 +335,11 @@ TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
 
 // The independent survey, for a coil whose tip segment lies wholly behind
 // the wall, 0.6 to 1.1 mm (farther than the survey's first query reaches,
-// and than a triangle's size beyond it: no triangle is near it), and whose
-// next segment crosses from 0.6 mm behind to the lumen. The tip's depth is
-// the deepest (1.1 mm + d/2); before, the survey saw no triangle near the tip
-// segment and reported the next one's 0.6 mm + d/2.
+// and than a triangle's size beyond it: no triangle is near it). The next
+// segment lies 0.1 to 0.6 mm behind (within that reach of the wall), the
+// one after crosses into the lumen. The tip's depth is the deepest (1.1 mm
+// + d/2); before, the survey saw no triangle near the tip segment and
+// reported the next one's 0.6 mm + d/2.
 TEST(SurveyPenetration, FindsASegmentWhollyBehindTheWall) {
   SimModel model;
   SimData data;
