@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -161,15 +160,14 @@ WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidate
 WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candidates, const Vec3& p, const Vec3& q,
                           double radius, double reach) {
   const WallGrid& grid = wall.grid();
-  std::vector<std::pair<double, int>> ordered(candidates.size());
+  std::vector<int> triangles = candidates;
+  std::vector<double> bounds(candidates.size());
   for (size_t i = 0; i < candidates.size(); ++i) {
     const int f = candidates[i];
-    ordered[i] = {grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)), f};
+    bounds[i] = grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q));
   }
-  std::sort(ordered.begin(), ordered.end());
-  std::vector<int> triangles(ordered.size());
-  std::vector<double> bounds(ordered.size());
-  for (size_t i = 0; i < ordered.size(); ++i) std::tie(bounds[i], triangles[i]) = ordered[i];
+  std::vector<std::pair<double, int>> scratch;
+  WallQuery::SortByBound(triangles.data(), bounds.data(), triangles.size(), &scratch);
   return NearestWall(wall, Candidates(triangles, bounds), p, q, radius, reach);
 }
 
@@ -232,6 +230,13 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
     return free_weight < kMinFreeWeight;
   };
 
+  // How far each segment's nodes moved from the reference (the free
+  // displacement in the main detection, 0 in a pass): the wall test, the
+  // broad phase's capsules and the coil-coil rejection all take it.
+  for (int k = 0; k < cm.element_count; ++k) {
+    d.segment_moved_m[k] = std::max((pose.x_m[k] - start.x_m[k]).norm(), (pose.x_m[k + 1] - start.x_m[k + 1]).norm());
+  }
+
   // Wall contacts: one per segment, at its closest approach. The closest
   // points and the normal are taken at the start of the step, where the coil
   // is inside the lumen (so the side is known even when the free motion
@@ -249,7 +254,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       if (!segment_free(k)) continue;
       const Vec3& p0 = start.x_m[k];
       const Vec3& q0 = start.x_m[k + 1];
-      const double moved = std::max((pose.x_m[k] - p0).norm(), (pose.x_m[k + 1] - q0).norm());
+      const double moved = d.segment_moved_m[k];
       // Clear of the wall by more than it moved since last measured: no contact.
       const double since = std::max((p0 - d.wall_clearance_x_m[2 * k]).norm(), (q0 - d.wall_clearance_x_m[2 * k + 1]).norm());
       if (d.wall_clearance_m[k] - since - moved > max_gap_m) continue;
@@ -354,8 +359,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   // configuration with capsules grown by the segment's free displacement.
   const int n_active = cm.element_count;
   for (int k = 0; k < n_active; ++k) {
-    const double moved = std::max((pose.x_m[k] - start.x_m[k]).norm(), (pose.x_m[k + 1] - start.x_m[k + 1]).norm());
-    d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], radius + 0.5 * alarm + moved, segment_free(k));
+    d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], radius + 0.5 * alarm + d.segment_moved_m[k], segment_free(k));
   }
   d.pairs.clear();
   d.broadphase.OverlappingPairs(&d.pairs);
@@ -391,8 +395,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
     // exact test: no point of the pair came nearer than the spheres' gap less
     // how far each segment's ends moved (the gap below only widens by more).
     {
-      const double moved = std::max((pose.x_m[k] - p0).norm(), (pose.x_m[k + 1] - q0).norm()) +
-                           std::max((op - op0).norm(), (oq - oq0).norm());
+      const double moved = d.segment_moved_m[k] + (other < n_active ? d.segment_moved_m[other] : 0.0);
       const double reach = 0.5 * ((q0 - p0).norm() + (oq0 - op0).norm()) + 2.0 * radius + moved + max_gap_m;
       if ((0.5 * (p0 + q0 - op0 - oq0)).squaredNorm() > reach * reach) continue;
     }

@@ -185,6 +185,9 @@ struct SimData {
   // not examined again while that exceeds what a detection keeps.
   std::vector<double> wall_clearance_m;
   std::vector<Vec3> wall_clearance_x_m;
+  // m, per segment of the active coil: the larger displacement of its two
+  // nodes from the detection's reference pose (collision.cc, each detection).
+  std::vector<double> segment_moved_m;
   std::vector<Contact> previous_contacts;       // last step's contacts, for the warm start
   std::vector<Vec3> previous_forces_n;          // N, their forces in W (on `element`)
   // previous_contacts chained by element (contact_response.cc): the first of

@@ -104,11 +104,16 @@ void WallQuery::CandidateTriangles(const WallModel& wall, const Vec3& p, const V
   // In ascending order of bound (ties by index: the order is reproducible),
   // so that NearestWall stops at the first bound beyond its nearest distance.
   // The scratch grows to the longest list once, then is reused.
-  std::vector<std::pair<double, int>>& ordered = impl_->ordered;
+  SortByBound(out->data() + first, bounds_m->data() + first_bound, out->size() - first, &impl_->ordered);
+}
+
+void WallQuery::SortByBound(int* triangles, double* bounds_m, size_t count,
+                            std::vector<std::pair<double, int>>* scratch) {
+  std::vector<std::pair<double, int>>& ordered = *scratch;
   ordered.clear();
-  for (size_t i = first; i < out->size(); ++i) ordered.emplace_back((*bounds_m)[first_bound + i - first], (*out)[i]);
+  for (size_t i = 0; i < count; ++i) ordered.emplace_back(bounds_m[i], triangles[i]);
   std::sort(ordered.begin(), ordered.end());
-  for (size_t i = 0; i < ordered.size(); ++i) std::tie((*bounds_m)[first_bound + i], (*out)[first + i]) = ordered[i];
+  for (size_t i = 0; i < count; ++i) std::tie(bounds_m[i], triangles[i]) = ordered[i];
 }
 
 double WindingNumber(const WallMesh& mesh, const Vec3& p) {

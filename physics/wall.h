@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -94,6 +95,10 @@ class WallQuery {
   // Room for lists of up to `count` candidates (the sort's scratch), so that
   // queries within it do not allocate.
   void Reserve(size_t count);
+  // Puts `count` candidates (triangles[i], bounds_m[i]) in ascending order of
+  // bound, ties by index (the order CandidateTriangles gives); `scratch` is
+  // reused (it allocates only to grow).
+  static void SortByBound(int* triangles, double* bounds_m, size_t count, std::vector<std::pair<double, int>>* scratch);
 
  private:
   struct Impl;
