@@ -10,6 +10,7 @@ void BlockTridiagonal::Resize(int block_count) {
   upper_.assign(block_count > 0 ? block_count - 1 : 0, Mat6::Zero());
   pivot_inverse_.assign(block_count, Mat6::Zero());
   gain_.assign(upper_.size(), Mat6::Zero());
+  decoupled_.assign(block_count, 0);
 }
 
 void BlockTridiagonal::SetZero() {
@@ -33,8 +34,17 @@ bool BlockTridiagonal::Factorize() {
   const int n = block_count();
   Mat6 schur;
   for (int i = 0; i < n; ++i) {
+    // Exact comparisons (a NaN is neither zero nor one); the first entry
+    // rules out almost every coupled block.
+    decoupled_[i] = diag_[i](0, 0) == 1.0 && diag_[i] == Mat6::Identity() && (i == 0 || upper_[i - 1].isZero(0.0)) &&
+                    (i + 1 == n || upper_[i].isZero(0.0));
+    if (decoupled_[i]) {  // S_i = I: L = I, S_i^-1 = I, G_i = I 0 = 0
+      pivot_inverse_[i].setIdentity();
+      if (i + 1 < n) gain_[i].setZero();
+      continue;
+    }
     schur = diag_[i];
-    if (i > 0) schur.noalias() -= upper_[i - 1].transpose() * gain_[i - 1];
+    if (i > 0 && !decoupled_[i - 1]) schur.noalias() -= upper_[i - 1].transpose() * gain_[i - 1];
     // Cholesky S_i = L L^T and L^-1 (fixed-size loops), then S_i^-1 =
     // L^-T L^-1, formed once: every later use is a fixed-size 6x6 product.
     Mat6 l = Mat6::Zero();
@@ -69,10 +79,12 @@ void BlockTridiagonal::Solve(Eigen::VectorXd* b) const {
   Eigen::VectorXd& x = *b;
   // Forward: y_i = b_i - G_{i-1}^T y_{i-1}.
   for (int i = 1; i < n; ++i) {
+    if (decoupled_[i - 1] || decoupled_[i]) continue;  // G_{i-1} = 0
     x.segment<6>(6 * i).noalias() -= gain_[i - 1].transpose() * x.segment<6>(6 * i - 6);
   }
   // Backward: x_i = S_i^-1 y_i - G_i x_{i+1}.
   for (int i = n - 1; i >= 0; --i) {
+    if (decoupled_[i]) continue;  // x_i = y_i
     Vec6 yi = pivot_inverse_[i] * x.segment<6>(6 * i);
     if (i + 1 < n) yi.noalias() -= gain_[i] * x.segment<6>(6 * i + 6);
     x.segment<6>(6 * i) = yi;
@@ -82,9 +94,11 @@ void BlockTridiagonal::Solve(Eigen::VectorXd* b) const {
 void BlockTridiagonal::SolveColumns(Eigen::Ref<Eigen::MatrixXd> x) const {
   const int n = block_count();
   for (int i = 1; i < n; ++i) {
+    if (decoupled_[i - 1] || decoupled_[i]) continue;
     x.middleRows<6>(6 * i).noalias() -= gain_[i - 1].transpose() * x.middleRows<6>(6 * i - 6);
   }
   for (int i = n - 1; i >= 0; --i) {
+    if (decoupled_[i]) continue;
     x.middleRows<6>(6 * i) = (pivot_inverse_[i] * x.middleRows<6>(6 * i)).eval();
     if (i + 1 < n) x.middleRows<6>(6 * i).noalias() -= gain_[i] * x.middleRows<6>(6 * i + 6);
   }
@@ -94,9 +108,11 @@ void BlockTridiagonal::SolveColumns(Eigen::Matrix<double, Eigen::Dynamic, 3>* b,
   const int n = block_count();
   auto& x = *b;
   for (int i = std::max(first, 0) + 1; i < n; ++i) {
+    if (decoupled_[i - 1] || decoupled_[i]) continue;
     x.middleRows<6>(6 * i).noalias() -= gain_[i - 1].transpose() * x.middleRows<6>(6 * i - 6);
   }
   for (int i = n - 1; i >= 0; --i) {
+    if (decoupled_[i]) continue;
     Eigen::Matrix<double, 6, 3> yi = pivot_inverse_[i] * x.middleRows<6>(6 * i);
     if (i + 1 < n) yi.noalias() -= gain_[i] * x.middleRows<6>(6 * i + 6);
     x.middleRows<6>(6 * i) = yi;
@@ -110,6 +126,7 @@ void BlockTridiagonal::InverseDiagonal(std::vector<Mat6>* c) const {
   Mat6 gc;
   for (int i = n - 1; i >= 0; --i) {
     inv[i] = pivot_inverse_[i];
+    if (decoupled_[i]) continue;  // G_i = 0
     if (i + 1 < n) {
       gc.noalias() = gain_[i] * inv[i + 1];
       inv[i].noalias() += gc * gain_[i].transpose();

@@ -6,6 +6,7 @@
 // that every later use is a fixed-size product); no dense matrix is ever formed.
 // All storage is sized once (Resize) and reused: Factorize and Solve do not
 // allocate.
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,6 +53,12 @@ class BlockTridiagonal {
   std::vector<Mat6> upper_;
   std::vector<Mat6> pivot_inverse_;  // S_i^-1 of the Schur complements S_i (from their Cholesky factors)
   std::vector<Mat6> gain_;           // G_i = S_i^-1 U_i
+  // 1 where block i is decoupled: its pivot S_i is exactly the identity and
+  // its couplings U_{i-1}, U_i are exactly zero (a held node's row), so that
+  // S_i^-1 = I and G_i = 0: the factorisation, the solves and the inverse's
+  // diagonal take such a block as it is (the same values, without the 6 x 6
+  // products: most of the chain while the coil is in the catheter).
+  std::vector<uint8_t> decoupled_;
 };
 
 }  // namespace coilsim::physics

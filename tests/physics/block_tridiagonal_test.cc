@@ -1,6 +1,8 @@
 #include "physics/block_tridiagonal.h"
 
+#include <algorithm>
 #include <limits>
+#include <vector>
 #include <random>
 
 #include <Eigen/Dense>
@@ -42,6 +44,73 @@ TEST(BlockTridiagonal, SolvesLikeDenseCholesky) {
   Eigen::VectorXd x = b;
   a.Solve(&x);
   EXPECT_LT((x - expected).norm(), 1e-12 * expected.norm());
+}
+
+// Held nodes' rows (identity pivot, zero couplings) are taken as they are;
+// an identity pivot that is coupled to a neighbour is not. Solves and the
+// inverse's diagonal against the dense inverse, with such rows at the start,
+// in the middle and at the end, and an identity block coupled on one side.
+TEST(BlockTridiagonal, DecoupledRowsSolveLikeDense) {
+  const int n = 12;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto random6 = [&] {
+    Mat6 g;
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) g(r, c) = u(rng);
+    return g;
+  };
+  const std::vector<int> decoupled = {0, 5, 6, 10, 11};  // blocks 0, 5-6, 10-11: identity, no coupling
+  auto is_decoupled = [&](int i) { return std::find(decoupled.begin(), decoupled.end(), i) != decoupled.end(); };
+  BlockTridiagonal a;
+  a.Resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Mat6 g = random6();
+    a.diag(i) = is_decoupled(i) ? Mat6::Identity() : Mat6(g * g.transpose() + 20.0 * Mat6::Identity());
+  }
+  a.diag(3) = 20.0 * Mat6::Identity();  // identity-like but coupled: scaled so that it stays SPD
+  a.diag(8) = Mat6::Identity() * 1.0;   // exactly I, coupled to block 9 (small coupling keeps it SPD)
+  for (int i = 0; i + 1 < n; ++i) {
+    a.upper(i) = is_decoupled(i) || is_decoupled(i + 1) ? Mat6::Zero() : Mat6(random6());
+  }
+  a.upper(8) *= 0.05;
+  a.upper(7) *= 0.05;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) {
+    dense.block<6, 6>(6 * i, 6 * i) = a.diag(i);
+    if (i + 1 < n) {
+      dense.block<6, 6>(6 * i, 6 * i + 6) = a.upper(i);
+      dense.block<6, 6>(6 * i + 6, 6 * i) = a.upper(i).transpose();
+    }
+  }
+  ASSERT_TRUE(a.Factorize());
+  const Eigen::MatrixXd inverse = dense.inverse();
+
+  Eigen::VectorXd b(6 * n);
+  for (int i = 0; i < 6 * n; ++i) b[i] = u(rng);
+  Eigen::VectorXd x = b;
+  a.Solve(&x);
+  const Eigen::VectorXd expected = inverse * b;
+  EXPECT_LT((x - expected).norm(), 1e-12 * expected.norm());
+  for (int i : decoupled) EXPECT_EQ(x.segment<6>(6 * i), b.segment<6>(6 * i)) << "block " << i;
+
+  Eigen::MatrixXd columns(6 * n, 4);
+  for (int i = 0; i < columns.size(); ++i) columns.data()[i] = u(rng);
+  const Eigen::MatrixXd expected_columns = inverse * columns;
+  Eigen::MatrixXd x_columns = columns;
+  a.SolveColumns(x_columns);
+  EXPECT_LT((x_columns - expected_columns).norm(), 1e-12 * expected_columns.norm());
+  Eigen::Matrix<double, Eigen::Dynamic, 3> three = columns.leftCols<3>();
+  three.topRows(6 * 2).setZero();  // the fixed-size form from block 2 on
+  const Eigen::MatrixXd expected_three = inverse * three;
+  a.SolveColumns(&three, 2);
+  EXPECT_LT((three - expected_three).norm(), 1e-12 * expected_three.norm());
+
+  std::vector<Mat6> c;
+  a.InverseDiagonal(&c);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LT((c[i] - inverse.block<6, 6>(6 * i, 6 * i)).norm(), 1e-12 * inverse.norm()) << "block " << i;
+  }
 }
 
 TEST(BlockTridiagonal, RejectsIndefinite) {
