@@ -3,11 +3,15 @@
 namespace coilsim::physics {
 
 double AssembleChain(const CoilModel& model, const CoilPose& pose, Eigen::VectorXd* force,
-                     BlockTridiagonal* stiffness) {
+                     BlockTridiagonal* stiffness, const std::vector<uint8_t>* held) {
   force->setZero(6 * model.node_count);
   double energy = 0.0;
   ElementForces ef;
   for (int k = 0; k < model.element_count; ++k) {
+    if (held != nullptr && (*held)[k] && (*held)[k + 1]) {
+      energy += ElementEnergy(model, k, pose.x_m[k], pose.q[k], pose.x_m[k + 1], pose.q[k + 1]);
+      continue;
+    }
     ComputeElementForces(model, k, pose.x_m[k], pose.q[k], pose.x_m[k + 1], pose.q[k + 1], &ef);
     energy += ef.energy_j;
     force->segment<12>(6 * k) += ef.force;
@@ -33,9 +37,10 @@ double AssembleChainFullTangent(const CoilModel& model, const CoilPose& pose, Ei
   return energy;
 }
 
-double ChainEnergy(const CoilModel& model, const CoilPose& pose) {
+double ChainEnergy(const CoilModel& model, const CoilPose& pose, const std::vector<uint8_t>* held) {
   double energy = 0.0;
   for (int k = 0; k < model.element_count; ++k) {
+    if (held != nullptr && (*held)[k] && (*held)[k + 1]) continue;
     energy += ElementEnergy(model, k, pose.x_m[k], pose.q[k], pose.x_m[k + 1], pose.q[k + 1]);
   }
   return energy;

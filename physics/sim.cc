@@ -73,7 +73,8 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.system_unconstrained.Resize(n);
   d.trial_pose = coil.pose;
   d.trial_dq.setZero(6 * n);
-  d.product.setZero(6 * n);
+  d.node_inertia_world_kg_m2.assign(n, Mat3::Zero());
+  d.potential_node.assign(n, 0);
   d.force.setZero(6 * n);
   d.rhs.setZero(6 * n);
   d.target_x_m.assign(n, Vec3::Zero());

@@ -131,7 +131,8 @@ struct SimData {
   BlockTridiagonal system_unconstrained;  // the step's matrix before the held-node rows are set
   CoilPose trial_pose;      // line-search workspace
   Eigen::VectorXd trial_dq; // line-search workspace
-  Eigen::VectorXd product;  // line-search workspace
+  std::vector<Mat3> node_inertia_world_kg_m2;  // kg m^2, each node's inertia in W at the start of the step
+  std::vector<uint8_t> potential_node;          // 1 where the line search's potential takes the node (FreeMotion)
   Eigen::VectorXd force;    // generalised internal force (6 (N + 1))
   Eigen::VectorXd rhs;      // right-hand side, then the solution dq
   CoilData last_good;       // the active coil before the step (for recovery)
