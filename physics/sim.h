@@ -128,7 +128,7 @@ struct SimData {
 
   // Workspace, sized once by MakeSimData.
   BlockTridiagonal system;
-  BlockTridiagonal system_unconstrained;  // the step's matrix before the held-node rows are set
+  BlockTridiagonal system_unconstrained;  // the step's matrix before the held-node rows are set (the blocks of the line search's nodes, potential_node)
   CoilPose trial_pose;      // line-search workspace
   Eigen::VectorXd trial_dq; // line-search workspace
   std::vector<Mat3> node_inertia_world_kg_m2;  // kg m^2, each node's inertia in W at the start of the step
