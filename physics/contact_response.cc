@@ -54,6 +54,37 @@ Mat3 WallBlock(const WallCompliance& wall, const SimData& d, const CoilPose& pos
          d.contact_frames[b].transpose();
 }
 
+// Adds the wall's part of W (eq. 5) between every two wall contacts of
+// d.contacts: g(|p_a - p_b|) / e times F_a F_b^T (k = 3) or n_a . n_b (k = 1).
+// The kernel is symmetric: each pair's is evaluated once, for both blocks
+// (each formed as before: the same values to the bit).
+void AddWallBlocks(const WallCompliance& wall, const CoilPose& pose, SimData* data, int k,
+                   Eigen::Ref<Eigen::MatrixXd> w) {
+  SimData& d = *data;
+  const int m = static_cast<int>(d.contacts.size());
+  for (int a = 0; a < m; ++a) {
+    if (d.contacts[a].kind == ContactKind::kWall) d.contact_point_m[a] = ContactPoint(pose, d.contacts[a]);
+  }
+  for (int a = 0; a < m; ++a) {
+    const Contact& ca = d.contacts[a];
+    if (ca.kind != ContactKind::kWall) continue;
+    const Vec3& pa = d.contact_point_m[a];
+    for (int b = a; b < m; ++b) {
+      const Contact& cb = d.contacts[b];
+      if (cb.kind != ContactKind::kWall) continue;
+      const double g = WallKernel(wall, pa, d.contact_point_m[b]);
+      if (k == 1) {
+        const double v = g * ca.normal.dot(cb.normal);
+        w(a, b) += v;
+        if (b != a) w(b, a) += v;
+      } else {
+        w.block<3, 3>(3 * a, 3 * b) += g * d.contact_frames[a] * d.contact_frames[b].transpose();
+        if (b != a) w.block<3, 3>(3 * b, 3 * a) += g * d.contact_frames[b] * d.contact_frames[a].transpose();
+      }
+    }
+  }
+}
+
 void CountKinds(const std::vector<Contact>& contacts, ContactStepStats* stats) {
   for (const Contact& c : contacts) {
     if (c.kind == ContactKind::kWall) ++stats->wall;
@@ -276,18 +307,8 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
   auto w = d.contact_w.topLeftCorner(m, m);
   auto q = d.contact_q.head(m);
   CoilCompliance(data, 1, w);
-  const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
-  for (int a = 0; a < m; ++a) {
-    const Contact& ca = d.contacts[a];
-    if (wall != nullptr && ca.kind == ContactKind::kWall) {
-      const Vec3 pa = ContactPoint(coil.pose, ca);
-      for (int b = 0; b < m; ++b) {
-        const Contact& cb = d.contacts[b];
-        if (cb.kind == ContactKind::kWall) w(a, b) += WallKernel(*wall, pa, ContactPoint(coil.pose, cb)) * ca.normal.dot(cb.normal);
-      }
-    }
-    q[a] = ca.gap_m;
-  }
+  if (model.wall) AddWallBlocks(model.wall->compliance(), coil.pose, data, 1, w);
+  for (int a = 0; a < m; ++a) q[a] = d.contacts[a].gap_m;
   const double length_scale = cm.spec.primary_diameter_m;
   const double compliance_scale = w.diagonal().mean();
   if (!(compliance_scale > 0.0 && std::isfinite(compliance_scale))) return 0.0;  // nothing can move (held_point, collision.cc)
@@ -375,12 +396,7 @@ void ContactResponse(const SimModel& model, SimData* data) {
   } else {
     CoilCompliance(data, 3, w);
     const WallCompliance* wall = model.wall ? &model.wall->compliance() : nullptr;
-    for (int a = 0; wall != nullptr && a < m; ++a) {
-      if (d.contacts[a].kind != ContactKind::kWall) continue;
-      for (int b = 0; b < m; ++b) {
-        if (d.contacts[b].kind == ContactKind::kWall) w.block<3, 3>(3 * a, 3 * b) += WallBlock(*wall, d, coil.pose, a, b);
-      }
-    }
+    if (wall != nullptr) AddWallBlocks(*wall, coil.pose, data, 3, w);
     compliance_scale = w.diagonal().mean();
   }
 

@@ -114,6 +114,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.compliance_current = false;
   d.contact_frames.assign(cap, Mat3::Identity());
   d.contact_diagonal.assign(cap, Mat3::Zero());
+  d.contact_point_m.assign(cap, Vec3::Zero());
   d.contact_column_slot.assign(cap, -1);
   d.contact_match.assign(cap, -1);
   d.contact_w.setZero(3 * cap, 3 * cap);

@@ -154,6 +154,7 @@ struct SimData {
   bool compliance_current = false;     // compliance updated for the last factorisation (FreeMotion clears it)
   std::vector<Mat3> contact_frames;    // rows n, t, s of each contact's frame
   std::vector<Mat3> contact_diagonal;  // W_cc of each contact, scaled (W formed by parts, contact_response.cc)
+  std::vector<Vec3> contact_point_m;   // m, each wall contact's point on the coil (the wall's blocks of W)
   std::vector<int> contact_column_slot;  // where contact c's block column of W is kept, -1: not formed
   std::vector<int> contact_match;        // contact c's index in previous_contacts (warm start), -1: none
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
