@@ -116,9 +116,12 @@ WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidate
   for (int i = 0; i < candidates.count; ++i) {
     if (bound[i] - slack >= nearest) break;  // in order of bound: no nearer one follows
     const int f = candidates.triangle[i];
-    // A bound taken elsewhere is looser by the slack: the one here first.
+    // A bound taken elsewhere is looser by the slack: the one here first
+    // (its plane part, then its sphere part: the larger of the two is what
+    // LowerBound gives, so either one reaching the nearest distance decides).
     if (i > 0 && slack > 0.0 &&
-        grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest) {
+        (grid.PlaneBound(f, p, q) >= nearest ||
+         grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest)) {
       continue;
     }
     const Eigen::Vector3i& t = wall.mesh().triangles[f];

@@ -27,7 +27,12 @@ StepStatus FreeMotion(const SimModel& model, SimData* data) {
 
   // K and F at the start of the step (the one linearisation).
   BlockTridiagonal& a = d.system;
-  a.SetZero();
+  // Cleared where the assembly adds or the potential reads: the blocks of
+  // the potential's nodes (the other held rows are set below).
+  for (int i = 0; i < n; ++i) {
+    if (in_potential[i]) a.diag(i).setZero();
+    if (i + 1 < n && (in_potential[i] || in_potential[i + 1])) a.upper(i).setZero();
+  }
   d.stats.elastic_energy_j = AssembleChain(cm, coil.pose, &d.force, &a, &coil.held);
 
   // A = M (1/h^2 + alpha/h) + K (1 + beta/h);  b = p - F + M v / h.

@@ -46,10 +46,13 @@ class WallGrid {
   // size below it.
   double LowerBound(int f, const Vec3& p, const Vec3& q, double center_squared_distance_m2) const {
     const double sphere = std::sqrt(center_squared_distance_m2) - sphere_radius_m_[f];
+    return std::max(sphere, PlaneBound(f, p, q));
+  }
+  // LowerBound's plane part alone (m): no sphere distance needed.
+  double PlaneBound(int f, const Vec3& p, const Vec3& q) const {
     const double a = plane_normal_[f].dot(p) - plane_offset_m_[f];
     const double b = plane_normal_[f].dot(q) - plane_offset_m_[f];
-    const double plane = a * b > 0.0 ? std::min(std::abs(a), std::abs(b)) : 0.0;
-    return std::max(sphere, plane);
+    return a * b > 0.0 ? std::min(std::abs(a), std::abs(b)) : 0.0;
   }
   // The distance (m) from point x to triangle f's plane (a lower bound of its distance to the triangle).
   double PlaneDistance(int f, const Vec3& x) const { return std::abs(plane_normal_[f].dot(x) - plane_offset_m_[f]); }
