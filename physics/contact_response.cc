@@ -471,28 +471,13 @@ double WallIndentationBound(const SimModel& model, const SimData& data, const Ve
   const WallCompliance& wall = model.wall->compliance();
   const Vec3 axis = q - p;
   const double length2 = axis.squaredNorm();
-  // Loads farther than kFarFalloffs falloffs from the segment are bounded
-  // together: the kernel decreases with distance, so each adds at most
-  // g(cut) |f|, and |f| <= |f_x| + |f_y| + |f_z| (g(cut) = e^-8 g(0) = 3.4e-4
-  // g(0): the bound grows by that much of their total, and most loads, spread
-  // over the sac, skip their exp).
-  constexpr double kFarFalloffs = 4.0;
-  const double cut = kFarFalloffs * wall.falloff_m;
-  const double cut2 = cut * cut;
-  const double far_kernel = std::exp(-0.5 * kFarFalloffs * kFarFalloffs) / (M_PI * wall.falloff_m * wall.elasticity_pa);
   auto bound = [&](const std::vector<Vec3>& points, const std::vector<Vec3>& forces) {
     double sum = 0.0;
-    double far_force = 0.0;  // N, sum of |f_x| + |f_y| + |f_z| of the far loads
     for (size_t b = 0; b < points.size(); ++b) {
       const double s = length2 > 0.0 ? std::clamp((points[b] - p).dot(axis) / length2, 0.0, 1.0) : 0.0;
-      const Vec3 nearest = p + s * axis;
-      if ((points[b] - nearest).squaredNorm() >= cut2) {
-        far_force += forces[b].cwiseAbs().sum();
-        continue;
-      }
-      sum += WallKernel(wall, points[b], nearest) * forces[b].norm();
+      sum += WallKernel(wall, points[b], p + s * axis) * forces[b].norm();
     }
-    return sum + far_kernel * far_force;
+    return sum;
   };
   return std::max(bound(data.wall_load_point_m, data.wall_load_force_n),
                   bound(data.previous_wall_load_point_m, data.previous_wall_load_force_n));

@@ -415,20 +415,6 @@ TEST(WallIndentation, OneLoadFollowsTheBoussinesqKernel) {
   data.wall_load_force_n.clear();
   EXPECT_EQ(WallIndentation(model, data, at, n), 0.0);
   EXPECT_NEAR(WallIndentationBound(model, data, p, q), bound, 1e-12 * bound);
-  // A load more than four falloffs from the segment is bounded with the
-  // kernel at four falloffs and its force's |f_x| + |f_y| + |f_z|: the bound
-  // stays above the sum of kernel x |f| and within that allowance of it.
-  const double s = compliance.falloff_m;
-  const Vec3 far_point = at + Vec3(0, 5.0 * s, 0);  // 5 falloffs from the segment's axis
-  const Vec3 far_force = Vec3(0.003, -0.004, 0.012);
-  data.previous_wall_load_point_m.push_back(far_point);
-  data.previous_wall_load_force_n.push_back(far_force);
-  const double g0 = 1.0 / (M_PI * s * compliance.elasticity_pa);
-  const double exact = bound + std::exp(-0.5 * 25.0) * g0 * far_force.norm();
-  const double with_far = WallIndentationBound(model, data, p, q);
-  EXPECT_GE(with_far, exact * (1.0 - 1e-12));
-  EXPECT_LE(with_far, bound + std::exp(-8.0) * g0 * far_force.cwiseAbs().sum() * (1.0 + 1e-12));
-  EXPECT_GT(with_far, bound + 0.5 * std::exp(-8.0) * g0 * far_force.norm());  // the allowance, not the exact term
 }
 
 
