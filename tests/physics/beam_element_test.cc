@@ -2,19 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/physics/coil_models.h"
+
 namespace coilsim::physics {
 namespace {
 
-CoilModel HelicalModel() {
-  CoilSpec spec;
-  spec.shape.kind = RestShapeKind::kHelical;
-  spec.shape.length_m = 0.02;
-  spec.shape.element_count = 40;
-  CoilModel model;
-  std::string error;
-  EXPECT_TRUE(BuildCoilModel(spec, &model, &error)) << error;
-  return model;
-}
+CoilModel HelicalModel() { return test_coils::HelicalCoil(0.02, 40); }
 
 struct ElementPoses {
   Vec3 xa, xb;

@@ -6,23 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "physics/step.h"
+#include "tests/physics/coil_models.h"
 
 namespace coilsim::physics {
 namespace {
 
-SimModel MakeModel() {
-  SimModel model;
-  CoilSpec spec;
-  spec.shape.kind = RestShapeKind::kHelical;
-  spec.shape.length_m = 0.04;
-  spec.shape.element_count = 80;
-  CoilModel coil;
-  std::string error;
-  EXPECT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
-  model.coils.push_back(coil);
-  model.contact.enabled = false;  // the mechanics alone
-  return model;
-}
+SimModel MakeModel() { return test_coils::HelicalCoilWithoutContacts(); }
 
 void ExpectHeldOnAxis(const SimModel& model, const SimData& data, double roll_rad) {
   const CoilModel& cm = model.coils[0];

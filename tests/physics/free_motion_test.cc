@@ -10,23 +10,12 @@
 #include "physics/chain_assembly.h"
 #include "physics/free_motion.h"
 #include "physics/step.h"
+#include "tests/physics/coil_models.h"
 
 namespace coilsim::physics {
 namespace {
 
-SimModel MakeModel() {
-  SimModel model;
-  CoilSpec spec;
-  spec.shape.kind = RestShapeKind::kHelical;
-  spec.shape.length_m = 0.04;
-  spec.shape.element_count = 80;
-  CoilModel coil;
-  std::string error;
-  EXPECT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
-  model.coils.push_back(coil);
-  model.contact.enabled = false;  // the mechanics alone
-  return model;
-}
+SimModel MakeModel() { return test_coils::HelicalCoilWithoutContacts(); }
 
 // The coil half out of the catheter, still moving.
 void Deploy(const SimModel& model, SimData* data) {
