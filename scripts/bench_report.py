@@ -393,24 +393,92 @@ Eighth day (the detection's inner loops; binaries run in turn):
     solver too).
   - Passes taking every contact within 10 or 50 um, not 1 um (the fourth day's 5 and 20 um again, on this
     code): passes 2.46 -> 1.92 / 1.82 a step, but their time 0.50 -> 0.54 / 0.74 ms.
+- **After that run** (commit after 049fccc): the penetration survey decided whether to look deep behind
+  the wall from a first query within the alarm distance, which finds a segment lying wholly behind the
+  wall only within about a triangle's size beyond that reach; a run of segments near no triangle is now
+  measured deep when a segment bounding it reaches behind the wall
+  (`SurveyPenetration.FindsASegmentWhollyBehindTheWall`). No run's figures change otherwise: the survey
+  does not steer the step.
 
-What is left: at the median (about 60 contacts) the step is about 0.23 ms of free motion, then about
-0.2-0.3 ms each of detection, passes, compliance, and less of solve (the stage table above). The passes exist
-because the free motion carries the coil far from where the contacts leave it (fourth and eighth days):
-surfaces it moved apart are no contacts of the main solve, and get a frictionless normal correction when the
-correction brings them back. Carrying the contact forces into the free motion removes most passes but,
-measured, costs more in the solve than it saves; so does keeping a loaded segment's wall contact (seventh
-day), and so does a wider band for the passes' contacts (fourth and eighth days). Where many contacts carry
-a force (the sphere-3d tail, the dense 500-beam coil) the dense Gauss-Seidel (O(m) per update of a contact's
-force) and the compliance (O(m^2) pairs) remain; W by parts removes the compliance only where few contacts
-carry a force. Reaching 1 ms at the 200-beam median would need fewer passes without more contacts; the p99
-is the tail of the deployment (120-160 contacts, 3.5-4.5 ms at its median), where the solve and W dominate.
-After this run (commit after 049fccc, not in these tables): the penetration survey decided whether to look
-deep behind the wall from a first query within the alarm distance, which finds a segment lying wholly
-behind the wall only within about a triangle's size beyond that reach; a run of segments near no triangle
-is now measured deep when a segment bounding it reaches behind the wall
-(`SurveyPenetration.FindsASegmentWhollyBehindTheWall`). No run's figures change otherwise: the survey does
-not steer the step. The five-coil embolization needs detached coils that move."""
+Ninth day (the held part of the coil; every change leaves the trajectories the same to the bit):
+
+- **Where the free motion's time went.** At 50 mm about half the coil is still in the catheter. Its
+  nodes are held: their rows of the step's matrix are replaced by their prescribed increments. Yet the
+  assembly formed their elements' forces and stiffness, the factorisation took their identity pivots
+  through Cholesky, inverse and 6 x 6 products, and the line search evaluated the potential twice or more
+  over the whole chain (a matrix product, a pose update and every element's energy each time).
+- **Held rows taken as they are.** `BlockTridiagonal::Factorize` marks a block whose pivot is exactly the
+  identity and whose couplings are exactly zero; its factors are I and 0 without arithmetic, and
+  `Solve`, both `SolveColumns` and `InverseDiagonal` pass over it. The values are the same. New test
+  `BlockTridiagonal.DecoupledRowsSolveLikeDense` (such rows at the start, middle and end, beside an exact
+  identity pivot that is coupled, against the dense inverse; it fails when the coupled one is taken as
+  decoupled). At 50 mm: free motion 0.238 -> 0.212 ms.
+- **The held part left out of the free motion.** An element between two held nodes adds its energy
+  alone (`AssembleChain` with the held flags); the rows of held nodes between held ones are not formed;
+  the line search's potential takes the free nodes, their held neighbours and the elements with a free
+  node, since every other term is the same at every trial; the nodes' world inertia is kept from the
+  assembly, the held nodes' trial pose is written once, and only the blocks the potential reads are
+  cleared and kept aside. New tests: `FreeMotion.HeldElementsAddTheirEnergyAlone` (the free rows equal the
+  whole assembly's, the energy its sum) and `FreeMotion.LineSearchShortensWhereTheWholePotentialRises`
+  (the whirl speed at which the line search starts shortening, found by bisection, is where the whole
+  potential of backward Euler, formed in the test from its definition, stops decreasing: within 1e-10 of
+  its scale, where a potential missing the held neighbours is off by 2e-4). At 50 mm, three runs in
+  turn: free motion 0.245 -> 0.158 ms.
+- **The wall's part of W.** Each pair of wall contacts had its kernel (an `exp`) evaluated for both of
+  its blocks, and each block recomputed both contact points; the kernel is now evaluated once per pair
+  and the points once per solve (`AddWallBlocks`, main solve and passes). Each block is formed as before.
+  Compliance at 50 mm 0.226 -> 0.203 ms.
+- **A kept candidate's plane bound first.** When NearestWall re-bounds a kept candidate it now takes the
+  plane part (two dot products) before the sphere part (a segment distance); either one reaching the
+  nearest distance skips the candidate, as their larger one did.
+- **Checked the same to the bit:** the h = 1 ms sphere-3d timeline (10 500 steps, 3115 of them with a
+  shortened free motion, as before) and the five-coil embolization's timeline (22 500 steps) equal those
+  of the session's starting code (070cca8) in every non-timing column. Table 1 (docs/metrics.md) is
+  therefore unchanged.
+- **All of it, at 50 mm** (`coilsim_step_profile server/cases/sphere-3d.json 50 400 20`, beside the
+  starting code, on a fast spell of the host): median step 1.26 -> 0.96 ms; free motion 0.242 -> 0.146,
+  detection 0.319 -> 0.273, compliance 0.187 -> 0.149, passes 0.420 -> 0.313 ms.
+- **The host.** Its speed came in two states this session: the same binary's whole deployment had a
+  median of 0.97 ms in one run and 1.26 ms in another, and every stage moved together. The
+  comparisons above are of runs next to each other.
+- **Counted** (temporary counters, not kept): a main detection at 50 mm gathers about 9 candidate lists
+  afresh, each about 10 us (the grid query and its sort), 94 us in all. A kept list expires when its
+  reach no longer covers the free displacement: a segment pressed on the wall moves about 330 um in its
+  free motion (mean where a list expired), and the correction brings it back.
+- **Tried and not kept.**
+  - Symmetric Gauss-Seidel (the sweep's direction alternating): 288 000 -> 866 000 sweeps over the
+    sphere-3d deployment, median step 1.13 -> 1.69 ms.
+  - Over-relaxation of each contact's update (then projected on the cone), omega = 1.3 and 0.8: p99 33
+    and 7.2 ms against 4.7 ms.
+  - The sweep in reverse order: over the sphere-3d deployment, the sweeps' work (sum of m^2 x sweeps)
+    fell by a third, but over the helical sidewall deployment it rose by 40 % and over the 5 mm sphere it
+    did not change. That is the trajectory, not the order.
+  - The wall's indentation bound (the reach of a segment's candidates) with the loads farther than four
+    falloffs taken together (the kernel there times |f_x| + |f_y| + |f_z|, still a bound), so that most
+    loads skip their `exp`: it was about 58 us of a 371 us main detection at 85 mm (counted), and the
+    main detection fell 0.49 -> 0.45 ms there. The sphere-3d and five-coil timelines stayed the same to
+    the bit, but the reaches it set changed which kept lists were taken again in the sidewall sac, and so
+    both sidewall trajectories of Table 1 (CESR at 0.25 mm 29.6 / 29.2 -> 23.4 / 26.1 %). Reverted: the
+    gain does not pay for measuring Table 1 again.
+  - A kept list taken where its nearest triangle lies within its reach (the eighth day's idea again):
+    fresh gathers 9.2 -> 3.7 per detection, but NearestWall then works on staler bounds, and the detection
+    stage did not fall beyond the host's noise. It also changes the trajectory (ties between triangles).
+
+What is left: at the median (about 60 contacts) the step is now about 0.15 ms of free motion, 0.27 ms of
+main detection, 0.15 ms of compliance, 0.11 ms of solve and 0.31 ms of passes (ninth day, 50 mm, fast host).
+Detection, main and in the passes, is the largest part: about 9 fresh candidate lists a main detection
+(segments pressed on the wall move hundreds of micrometres in their free motion), and a full pass of
+detection for each projection pass. The passes exist because the free motion carries the coil far from
+where the contacts leave it (fourth and eighth days): surfaces it moved apart are no contacts of the main
+solve, and get a frictionless normal correction when the correction brings them back. Carrying the contact
+forces into the free motion removes most passes but, measured, costs more in the solve than it saves; so
+does keeping a loaded segment's wall contact (seventh day), and so does a wider band for the passes'
+contacts (fourth and eighth days). The p99 is the deployment's tail (about 150 contacts near 88 mm, 3.5-5
+ms a step): Gauss-Seidel (85-130 sweeps, each contact's update O(m)) about half of it, then W (O(m^2)
+pairs), detection and passes; W by parts pays only where few contacts carry a force. The order of the
+sweeps changes their count by a third either way from one trajectory to another (ninth day), so a better
+fixed order is not to be had; fewer sweeps would need a different solver for the normal part (a direct or
+block method on nearly redundant contacts). The five-coil embolization needs detached coils that move."""
 
 
 def main():
@@ -545,10 +613,11 @@ def main():
     h1 = summaries.get("sphere-3d-h1ms")
     if h1:
         s_ = h1[1]
-        met = s_["median"] <= 1.0 and s_["p99"] <= 4.0
-        add(f"**Targets of the Benchmarks issue.** Whole first-coil deployment with 200 beams at median <= 1 ms "
-            f"and p99 <= 4 ms: **{'met' if met else 'not met'}** (median {s_['median']:.1f} ms, p99 {s_['p99']:.1f} ms "
-            f"at h = 1 ms; the paper: 30 ms at the start of a deployment, slowing as contacts grow).")
+        verdict = lambda ok: "met" if ok else "not met"
+        add(f"**Targets of the Benchmarks issue.** Whole first-coil deployment with 200 beams at h = 1 ms: "
+            f"median <= 1 ms **{verdict(s_['median'] <= 1.0)}** ({s_['median']:.2f} ms), p99 <= 4 ms "
+            f"**{verdict(s_['p99'] <= 4.0)}** ({s_['p99']:.2f} ms) in this run (the paper: 30 ms at the start of a "
+            f"deployment, slowing as contacts grow).")
         if emb:
             reached = max(int(x["active_coil"]) for x in emb[0])
             if reached == 4:
