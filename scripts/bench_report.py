@@ -400,7 +400,7 @@ Eighth day (the detection's inner loops; binaries run in turn):
   (`SurveyPenetration.FindsASegmentWhollyBehindTheWall`). No run's figures change otherwise: the survey
   does not steer the step.
 
-Ninth day (the held part of the coil; every change leaves the trajectories the same to the bit):
+Ninth day (the held part of the coil; every run checked kept its trajectory to the bit):
 
 - **Where the free motion's time went.** At 50 mm about half the coil is still in the catheter. Its
   nodes are held: their rows of the step's matrix are replaced by their prescribed increments. Yet the
@@ -423,7 +423,11 @@ Ninth day (the held part of the coil; every change leaves the trajectories the s
   (the whirl speed at which the line search starts shortening, found by bisection, is where the whole
   potential of backward Euler, formed in the test from its definition, stops decreasing: within 1e-10 of
   its scale, where a potential missing the held neighbours is off by 2e-4). At 50 mm, three runs in
-  turn: free motion 0.245 -> 0.158 ms.
+  turn: free motion 0.245 -> 0.158 ms. One number does change (found by a review): the line search's
+  round-off allowance, 1e-12 of (|potential of the held-only step| + elastic energy), now takes the part of
+  the potential it evaluates, which leaves out the held part's share (mid-deployment about half of it);
+  the held elements' energy is also summed by the energy-only formula, equal to the last bits. A step
+  whose rise lay between the two allowances would be shortened differently; none did in the runs checked.
 - **The wall's part of W.** Each pair of wall contacts had its kernel (an `exp`) evaluated for both of
   its blocks, and each block recomputed both contact points; the kernel is now evaluated once per pair
   and the points once per solve (`AddWallBlocks`, main solve and passes). Each block is formed as before.
@@ -431,7 +435,7 @@ Ninth day (the held part of the coil; every change leaves the trajectories the s
 - **A kept candidate's plane bound first.** When NearestWall re-bounds a kept candidate it now takes the
   plane part (two dot products) before the sphere part (a segment distance); either one reaching the
   nearest distance skips the candidate, as their larger one did.
-- **Checked the same to the bit:** the h = 1 ms sphere-3d timeline (10 500 steps, 3115 of them with a
+- **Checked the same to the bit** (in these runs; see the allowance above): the h = 1 ms sphere-3d timeline (10 500 steps, 3115 of them with a
   shortened free motion, as before) and the five-coil embolization's timeline (22 500 steps) equal those
   of the session's starting code (070cca8) in every non-timing column. Table 1 (docs/metrics.md) is
   therefore unchanged.

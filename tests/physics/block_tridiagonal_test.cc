@@ -49,7 +49,8 @@ TEST(BlockTridiagonal, SolvesLikeDenseCholesky) {
 // Held nodes' rows (identity pivot, zero couplings) are taken as they are;
 // an identity pivot that is coupled to a neighbour is not. Solves and the
 // inverse's diagonal against the dense inverse, with such rows at the start,
-// in the middle and at the end, and an identity block coupled on one side.
+// in the middle and at the end, beside identity blocks coupled after, before
+// and on both sides.
 TEST(BlockTridiagonal, DecoupledRowsSolveLikeDense) {
   const int n = 12;
   std::mt19937 rng(11);
@@ -68,13 +69,15 @@ TEST(BlockTridiagonal, DecoupledRowsSolveLikeDense) {
     const Mat6 g = random6();
     a.diag(i) = is_decoupled(i) ? Mat6::Identity() : Mat6(g * g.transpose() + 20.0 * Mat6::Identity());
   }
-  a.diag(3) = 20.0 * Mat6::Identity();  // identity-like but coupled: scaled so that it stays SPD
-  a.diag(8) = Mat6::Identity() * 1.0;   // exactly I, coupled to block 9 (small coupling keeps it SPD)
+  // Exactly I but coupled: block 1 after it only (block 0 is decoupled), block 4 before it only (block 5
+  // is decoupled), block 8 on both sides; small couplings keep the matrix SPD.
+  a.diag(1) = Mat6::Identity();
+  a.diag(4) = Mat6::Identity();
+  a.diag(8) = Mat6::Identity();
   for (int i = 0; i + 1 < n; ++i) {
     a.upper(i) = is_decoupled(i) || is_decoupled(i + 1) ? Mat6::Zero() : Mat6(random6());
   }
-  a.upper(8) *= 0.05;
-  a.upper(7) *= 0.05;
+  for (int i : {1, 3, 7, 8}) a.upper(i) *= 0.05;
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
   for (int i = 0; i < n; ++i) {
     dense.block<6, 6>(6 * i, 6 * i) = a.diag(i);
