@@ -121,7 +121,7 @@ WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidate
     // LowerBound gives, so either one reaching the nearest distance decides).
     if (i > 0 && slack > 0.0 &&
         (grid.PlaneBound(f, p, q) >= nearest ||
-         grid.LowerBound(f, p, q, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest)) {
+         grid.SphereBound(f, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest)) {
       continue;
     }
     const Eigen::Vector3i& t = wall.mesh().triangles[f];

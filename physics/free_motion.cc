@@ -52,12 +52,11 @@ StepStatus FreeMotion(const SimModel& model, SimData* data) {
     b.segment<3>(6 * i + 3) = -d.force.segment<3>(6 * i + 3) + inertia * coil.w_rad_per_s[i] / h;
   }
 
-  // The blocks the potential reads (those of its nodes), before the held rows are set.
+  // The blocks the potential reads (those of its nodes, the ones cleared
+  // above), before the held rows are set.
   for (int i = 0; i < n; ++i) {
-    if (!in_potential[i]) continue;
-    d.system_unconstrained.diag(i) = a.diag(i);
-    if (i > 0) d.system_unconstrained.upper(i - 1) = a.upper(i - 1);
-    if (i + 1 < n) d.system_unconstrained.upper(i) = a.upper(i);
+    if (in_potential[i]) d.system_unconstrained.diag(i) = a.diag(i);
+    if (i + 1 < n && (in_potential[i] || in_potential[i + 1])) d.system_unconstrained.upper(i) = a.upper(i);
   }
 
   // Held nodes: prescribed increments, moved to the right-hand side.

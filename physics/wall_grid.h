@@ -45,10 +45,12 @@ class WallGrid {
   // a few micrometres of the distance, where the sphere's is a triangle's
   // size below it.
   double LowerBound(int f, const Vec3& p, const Vec3& q, double center_squared_distance_m2) const {
-    const double sphere = std::sqrt(center_squared_distance_m2) - sphere_radius_m_[f];
-    return std::max(sphere, PlaneBound(f, p, q));
+    return std::max(SphereBound(f, center_squared_distance_m2), PlaneBound(f, p, q));
   }
-  // LowerBound's plane part alone (m): no sphere distance needed.
+  // LowerBound's two parts (m), for a caller that can stop at the cheaper one.
+  double SphereBound(int f, double center_squared_distance_m2) const {
+    return std::sqrt(center_squared_distance_m2) - sphere_radius_m_[f];
+  }
   double PlaneBound(int f, const Vec3& p, const Vec3& q) const {
     const double a = plane_normal_[f].dot(p) - plane_offset_m_[f];
     const double b = plane_normal_[f].dot(q) - plane_offset_m_[f];
