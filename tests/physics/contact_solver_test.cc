@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -65,6 +66,46 @@ TEST(ContactSolver, AboveTheConeItSlidesOnTheConeBoundary) {
   const Eigen::Vector2d slip = qt + wt * r.tail<2>();
   EXPECT_NEAR((u.tail<2>() - slip).norm(), 0.0, 1e-13);
   EXPECT_NEAR(slip.normalized().dot(direction), 1.0, 1e-13);
+}
+
+// A contact whose compliance couples its normal and tangential directions
+// (the coil's compliance at a point is anisotropic): there the slip does not
+// follow the stick solution's direction, and the local solve must turn the
+// slip direction until Coulomb's law holds. Checked against the law itself
+// on 500 such contacts: u_n = 0, r on the cone's boundary, and the slip
+// u_T = lambda (-r_T / |r_T|) with lambda > 0 (opposite the friction).
+TEST(ContactSolver, AnAnisotropicContactSlidesOppositeItsFriction) {
+  std::srand(7);
+  auto uniform = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  int sliding = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    Eigen::Matrix3d l;
+    l << 1.0 + 0.5 * uniform(), 0.0, 0.0, 0.6 * uniform(), 1.0 + 0.5 * uniform(), 0.0, 0.6 * uniform(),
+        0.6 * uniform(), 1.0 + 0.5 * uniform();
+    LocalContactProblem p;
+    p.contact_count = 1;
+    p.w = l * l.transpose();  // symmetric positive definite, coupled
+    const double angle = M_PI * uniform();
+    p.q = Eigen::Vector3d(-1.0, 2.0 * std::cos(angle), 2.0 * std::sin(angle));
+    p.mu = Eigen::VectorXd::Constant(1, 0.3);
+    Eigen::VectorXd r, u;
+    ContactSolverParams params;
+    params.tolerance = 1e-12;
+    const ContactSolverStats s = SolveContacts(p, params, &r, &u);
+    ASSERT_EQ(s.status, ContactSolverStatus::kConverged) << "trial " << trial;
+    ASSERT_EQ(s.open, 0) << "trial " << trial;  // pressed: q_n < 0 and W_nn > 0
+    if (s.sliding == 0) continue;
+    ++sliding;
+    const Eigen::Vector2d friction = r.tail<2>();
+    EXPECT_NEAR(u[0], 0.0, 1e-12) << "trial " << trial;
+    EXPECT_NEAR(friction.norm(), 0.3 * r[0], 1e-12) << "trial " << trial;
+    const Eigen::Vector2d slip = u.tail<2>();
+    EXPECT_GT(slip.dot(-friction), 0.0) << "trial " << trial;
+    EXPECT_NEAR(slip.x() * friction.y() - slip.y() * friction.x(), 0.0, 1e-11 * slip.norm() * friction.norm())
+        << "trial " << trial;
+    EXPECT_LE(s.iterations, 2) << "trial " << trial;  // one contact: one sweep finds it, the next confirms
+  }
+  EXPECT_GT(sliding, 400);  // most of these free slips are beyond the cone
 }
 
 // Two contacts coupled through W = [A B; B A], A = 2 I, B = diag(1, .5, .5),
