@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -102,14 +101,6 @@ constexpr int kDepthSamples = 8;  // intervals along the segment (63 um for a 0.
 // moved less (a Verlet list; the gathering was the largest part of the
 // detection).
 constexpr double kCandidateSkinM = 100e-6;  // m
-
-// Where a contact sits along the active coil (its segment; a self contact's
-// lower-numbered one), then the rest of what tells contacts apart, for the
-// order of the contact list (DetectCollisions).
-std::tuple<int, int, int, int, double, double> AlongTheCoil(const Contact& c) {
-  const int at = c.kind == ContactKind::kSelf ? std::min(c.element, c.other_element) : c.element;
-  return {at, static_cast<int>(c.kind), c.other_coil, c.other_element, c.xi, c.other_xi};
-}
 
 }  // namespace
 
@@ -492,14 +483,6 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       if (!merged) push(c_spot);
     }
   }
-  // Listed along the coil (by the active coil's segment; a self contact by
-  // its nearer segment), so that each Gauss-Seidel sweep walks the chain:
-  // contacts on neighbouring segments, the most strongly coupled (W's
-  // smallest modes are their differences), are visited one after the other.
-  // (std::sort with a key that tells any two contacts apart: the same order
-  // for the same contacts, without stable_sort's buffer.)
-  std::sort(d.contacts.begin(), d.contacts.end(),
-            [](const Contact& a, const Contact& b) { return AlongTheCoil(a) < AlongTheCoil(b); });
 }
 
 namespace {

@@ -12,30 +12,28 @@ namespace {
 using V3 = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
 
-using V2 = Eigen::Vector2d;
+// Tangential direction angle -> unit friction basis g(phi) = (1, -mu cos, -mu sin),
+// so that r = r_n g is on the cone's boundary, opposite the slip (cos, sin).
+V3 BoundaryDirection(double mu, double phi) { return V3(1.0, -mu * std::cos(phi), -mu * std::sin(phi)); }
 
-// Sliding solution of u = A r + b with u_n = 0 and u_T = lambda d, d =
-// (cos phi, sin phi) a unit slip direction, lambda >= 0, r = r_n g(d) with
-// g(d) = (1, -mu d) on the cone's boundary (opposite the slip), r_n >= 0.
-// Returns false when none is found. The slip direction is a root of
-// cross(phi) = d x u_T(phi) with dot(phi) = d . u_T >= 0. Newton's method
-// (derivative in closed form) from d0 (the direction opposite the stick
-// solution's tangential force, or the slip direction of the last sweep:
-// usually next to the root) finds it in a few evaluations; each Newton step
-// turns d by the angle 2 atan(step / 2) (a Cayley rotation: rational, exact
-// to third order in the step, so the convergence stays quadratic, and no
-// trigonometry). Failing that (unless `newton_only`), a scan outward from d0
-// brackets a root and false position (Illinois) refines it. `d_out`
-// receives the slip direction found.
-bool SolveSliding(const M3& a, const V3& b, double mu, const V2& d0, bool newton_only, V3* r, V2* d_out) {
+// Sliding solution of u = A r + b with u_n = 0 and u_T = lambda (cos phi, sin phi),
+// lambda >= 0, r = r_n g(phi), r_n >= 0. Returns false when none is found.
+// The slip angle phi is the root of cross(phi) = (cos, sin) x u_T(phi) with
+// dot(phi) = (cos, sin) . u_T >= 0. Newton's method (derivative in closed
+// form) from phi0 (the direction opposite the stick solution's tangential
+// force, or the slip angle of the last sweep: usually next to the root)
+// finds it in a few evaluations; failing that (unless `newton_only`), a scan
+// outward from phi0 brackets a root and false position (Illinois) refines
+// it. `phi_out` receives the slip angle found.
+bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, bool newton_only, V3* r, double* phi_out) {
   struct Sample {
     bool ok = false;  // r_n >= 0 with a positive normal compliance along g
     double rn = 0.0, cross = 0.0, dot = 0.0;
     double slope = 0.0;  // d cross / d phi
   };
-  auto evaluate = [&](const V2& d) {
+  auto evaluate = [&](double phi) {
     Sample e;
-    const double c = d[0], s = d[1];
+    const double c = std::cos(phi), s = std::sin(phi);
     const V3 g(1.0, -mu * c, -mu * s);
     const V3 dg(0.0, mu * s, -mu * c);  // d g / d phi
     const double ag_n = a.row(0).dot(g);
@@ -51,60 +49,56 @@ bool SolveSliding(const M3& a, const V3& b, double mu, const V2& d0, bool newton
     e.ok = e.rn >= 0.0;
     return e;
   };
-  auto accept = [&](const V2& d, const Sample& e) {
+  auto accept = [&](double phi, const Sample& e) {
     if (!e.ok || e.dot < 0.0) return false;
-    *r = e.rn * V3(1.0, -mu * d[0], -mu * d[1]);
-    *d_out = d;
+    *r = e.rn * BoundaryDirection(mu, phi);
+    *phi_out = phi;
     return true;
   };
-  auto at_angle = [](double phi) { return V2(std::cos(phi), std::sin(phi)); };
   // The cross product's scale, for the convergence test.
   const double scale = std::max(b.tail<2>().norm() + mu * std::abs(b[0]) * a.norm() / std::max(a(0, 0), 1e-300), 1e-300);
   const double tiny = 1e-14 * scale;
 
   // Newton, the derivative in closed form (Sample::slope).
-  V2 d = d0;
+  double phi = phi0;
   for (int it = 0; it < 12; ++it) {
-    const Sample e = evaluate(d);
+    const Sample e = evaluate(phi);
     if (!e.ok) break;
     if (std::abs(e.cross) <= tiny) {
-      if (accept(d, e)) return true;
+      if (accept(phi, e)) return true;
       break;
     }
     if (!(std::abs(e.slope) > 0.0)) break;
     const double step = std::clamp(-e.cross / e.slope, -0.5, 0.5);
-    const double t = 0.5 * step, t2 = t * t;  // cos and sin of 2 atan(t)
-    const double cos_turn = (1.0 - t2) / (1.0 + t2), sin_turn = 2.0 * t / (1.0 + t2);
-    d = V2(cos_turn * d[0] - sin_turn * d[1], sin_turn * d[0] + cos_turn * d[1]);
+    phi += step;
     if (std::abs(step) < 1e-13) {
-      const Sample f = evaluate(d);
-      if (accept(d, f)) return true;
+      const Sample f = evaluate(phi);
+      if (accept(phi, f)) return true;
       break;
     }
   }
 
   if (newton_only) return false;
-  // Bracket outward from d0, alternately on either side, then Illinois.
-  const double phi0 = std::atan2(d0[1], d0[0]);
+  // Bracket outward from phi0, alternately on either side, then Illinois.
   const int samples = 72;
   const double h = 2.0 * M_PI / samples;
   for (int side = 0; side < 2; ++side) {
     const double dir = side == 0 ? 1.0 : -1.0;
     double prev_phi = phi0;
-    Sample prev = evaluate(d0);
+    Sample prev = evaluate(phi0);
     for (int k = 1; k <= samples; ++k) {
       const double p = phi0 + dir * h * k;
-      const Sample e = evaluate(at_angle(p));
+      const Sample e = evaluate(p);
       const bool usable = e.ok && e.dot >= 0.0 && prev.ok && prev.dot >= 0.0;
       if (usable && (e.cross == 0.0 || (e.cross > 0.0) != (prev.cross > 0.0))) {
         double x0 = prev_phi, f0 = prev.cross, x1 = p, f1 = e.cross;
         int stale = 0;  // which end stayed twice (Illinois halving)
         for (int it = 0; it < 100; ++it) {
           const double x = f1 != f0 ? x1 - f1 * (x1 - x0) / (f1 - f0) : 0.5 * (x0 + x1);
-          const Sample m = evaluate(at_angle(x));
+          const Sample m = evaluate(x);
           if (!m.ok) break;
           if (std::abs(m.cross) <= tiny || std::abs(x1 - x0) < 1e-14) {
-            if (accept(at_angle(x), m)) return true;
+            if (accept(x, m)) return true;
             break;
           }
           if ((m.cross > 0.0) == (f1 > 0.0)) {
@@ -129,12 +123,12 @@ bool SolveSliding(const M3& a, const V3& b, double mu, const V2& d0, bool newton
 
 // Exact solution of one contact's problem u = A r + b (open, stick or slide;
 // `lu`: A's factors); `r` holds the previous value on entry (used only by the
-// fallback). `slip`: on entry the contact's slip direction in the last sweep
-// (NaN: none), where the sliding solution is looked for first; on exit the
-// slip direction of this solution (NaN unless it slides).
-void SolveLocal(const M3& a, const Eigen::PartialPivLU<M3>& lu, const V3& b, double mu, V3* r, V2* slip) {
-  const V2 hint = *slip;
-  slip->setConstant(std::numeric_limits<double>::quiet_NaN());
+// fallback). `slip_angle`: on entry the contact's slip angle in the last
+// sweep (NaN: none), where the sliding solution is looked for first; on exit
+// the slip angle of this solution (NaN unless it slides).
+void SolveLocal(const M3& a, const Eigen::PartialPivLU<M3>& lu, const V3& b, double mu, V3* r, double* slip_angle) {
+  const double hint = *slip_angle;
+  *slip_angle = std::numeric_limits<double>::quiet_NaN();
   if (b[0] >= 0.0) {  // separating without this contact's force
     r->setZero();
     return;
@@ -149,15 +143,14 @@ void SolveLocal(const M3& a, const Eigen::PartialPivLU<M3>& lu, const V3& b, dou
     return;
   }
   V3 slide;
-  // From the slip direction of the last sweep (the problem moved little
-  // since) by Newton's method alone; failing that, from the stick solution's
+  // From the slip angle of the last sweep (the problem moved little since)
+  // by Newton's method alone; failing that, from the stick solution's
   // direction, bracketing if Newton fails again.
-  bool found = hint.allFinite() && SolveSliding(a, b, mu, hint, /*newton_only=*/true, &slide, slip);
+  bool found = std::isfinite(hint) && SolveSliding(a, b, mu, hint, /*newton_only=*/true, &slide, slip_angle);
   if (!found) {
     const V3 tangent_force = stick.allFinite() ? V3(stick) : V3(*r);
-    const double t = tangent_force.tail<2>().norm();
-    const V2 d0 = t > 0.0 ? V2(-tangent_force.tail<2>() / t) : V2(1.0, 0.0);  // opposite the force
-    found = SolveSliding(a, b, mu, d0, /*newton_only=*/false, &slide, slip);
+    const double phi0 = std::atan2(-tangent_force[2], -tangent_force[1]);
+    found = SolveSliding(a, b, mu, phi0, /*newton_only=*/false, &slide, slip_angle);
   }
   if (found) {
     *r = slide;
@@ -298,18 +291,18 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
   // (max_contacts is 600 to 800), so that later solves do not allocate.
   thread_local std::vector<M3> diagonal;
   thread_local std::vector<Eigen::PartialPivLU<M3>> factors;
-  // Each contact's slip direction in the last sweep (NaN: it did not
-  // slide), where the next accelerated sweep's local solve starts looking.
-  thread_local std::vector<V2> slip_direction;
+  // Each contact's slip angle in the last sweep (NaN: it did not slide),
+  // where the next accelerated sweep's local solve starts looking for it.
+  thread_local std::vector<double> slip_angle;
   if (factors.size() < static_cast<size_t>(m)) {
     factors.resize(std::max<size_t>(m, 1024));
     diagonal.resize(factors.size());
-    slip_direction.resize(factors.size());
+    slip_angle.resize(factors.size());
   }
   for (Eigen::Index c = 0; c < m; ++c) {
     diagonal[c] = w.Diagonal(static_cast<int>(c));
     factors[c].compute(diagonal[c]);
-    slip_direction[c].setConstant(std::numeric_limits<double>::quiet_NaN());
+    slip_angle[c] = std::numeric_limits<double>::quiet_NaN();
   }
   w.Displacements(q, r, u);
   const double scale = 1.0 + q.norm();
@@ -335,8 +328,8 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
       const V3 old = r.segment<3>(3 * c);
       const V3 b = u.segment<3>(3 * c) - a * old;  // free displacement of this contact, others fixed
       V3 rc = old;
-      V2 no_hint = V2::Constant(std::numeric_limits<double>::quiet_NaN());  // plain sweeps: from the stick direction
-      SolveLocal(a, factors[c], b, mu[c], &rc, params.accelerate ? &slip_direction[c] : &no_hint);
+      double no_hint = std::numeric_limits<double>::quiet_NaN();  // plain sweeps: from the stick direction
+      SolveLocal(a, factors[c], b, mu[c], &rc, params.accelerate ? &slip_angle[c] : &no_hint);
       const V3 delta = rc - old;
       const bool moved = delta.squaredNorm() > 0.0;
       if (params.accelerate) change.segment<3>(3 * c) = moved ? delta : V3::Zero();  // what was applied

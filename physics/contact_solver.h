@@ -13,10 +13,9 @@
 // r the contact force (N) and W (m/N) the sum of the coil's and the wall's
 // compliances (eqs. 4, 5).
 //
-// Each Gauss-Seidel sweep visits the contacts in order (the simulation lists
-// them along the coil, collision.cc) and solves the local 3x3 problem of one
-// contact exactly (open, stick, or slide on the cone's boundary), the others
-// held fixed. Convergence is measured by the natural-map
+// Each Gauss-Seidel sweep visits the contacts in order and solves the local
+// 3x3 problem of one contact exactly (open, stick, or slide on the cone's
+// boundary), the others held fixed. Convergence is measured by the natural-map
 // residual ||r - P_K(r - (u + mu |u_T| e_n))|| / (1 + ||q||) (De Saxce's
 // modified velocity), the stopping test the FCLIB report recommends.
 #include <Eigen/Core>
@@ -40,7 +39,7 @@ struct ContactSolverParams {
   // the ratio exceeds 1). W p follows from the sweeps' changes of u (O(m) a
   // sweep), less the columns of contacts the sweep left open, which drop out
   // of p (a column update each time one does). Each sliding contact's
-  // Newton search also starts from its slip direction of the last sweep. Each
+  // Newton search also starts from its slip angle of the last sweep. Each
   // answer is still a sweep's (inside the cones) and meets the same residual
   // test. About 30-40 % fewer sweeps where parallel turns press on each other
   // (W's active normal block with a condition number of 10^3 to 10^4), 2.3

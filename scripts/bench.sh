@@ -29,8 +29,8 @@ if [ "${COILSIM_BENCH_QUICK:-0}" != 1 ]; then
   echo "bench: whole first-coil deployment into the 6 mm sphere at h = 1 ms and h = 10 ms (timelines)"
   keep sphere-3d-h1ms || "$build/bin/coilsim-server" --batch --case server/cases/sphere-3d.json \
     --result "$out/sphere-3d-h1ms.result.json" --timeline "$out/sphere-3d-h1ms.timeline.csv"
-  echo "bench: the same deployment with the catheter tilted (3, -3 and 6 degrees about x and about y): other trajectories"
-  for tilt in x+3 x-3 x+6 y+3 y-3 y+6; do
+  echo "bench: the same deployment with the catheter tilted (1.5, 3 and 6 degrees either way about x and about y): other trajectories"
+  for tilt in x+1.5 x-1.5 x+3 x-3 x+6 x-6 y+1.5 y-1.5 y+3 y-3 y+6 y-6; do
     python3 scripts/tilt_case.py server/cases/sphere-3d.json "$out/sphere-3d-tilt-$tilt.json" "${tilt:0:1}" "${tilt:1}" \
       "sphere-3d-tilt-$tilt"
     keep "sphere-3d-tilt-$tilt" || "$build/bin/coilsim-server" --batch --case "$out/sphere-3d-tilt-$tilt.json" \

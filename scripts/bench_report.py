@@ -532,6 +532,55 @@ Tenth day (the contact solver's sweeps; an option, off by default, so that no tr
   sides (normal couplings below -0.5 of their diagonals), where the sweeps, plain or accelerated, often run
   to their 500-sweep cap. Which trajectories have them changes with any change of the code.
 
+Eleventh day (what makes an episode; two changes to the sweeps measured, neither kept as the default):
+
+- **Forty stalled problems** were stored (steps whose sweeps stopped at 500, from the seven trajectories
+  of the tenth day, on a build with the change below; 99 to 144 contacts, 32 to 62 with a force) and
+  solved apart from their warm starts to the same 1e-3 (cap 5000). Normalised by its diagonal, W couples
+  the wall contacts of neighbouring segments by 0.97 to 0.98, and the two contacts two neighbouring
+  segments make with a third by 0.99 to 0.995: nearly the same constraint twice. A wall contact and a
+  self contact on one segment (a turn squeezed against the wall) couple by -0.85 to -0.91. The normal
+  block's smallest modes are alternating forces along a run of wall contacts, or the difference of two
+  such self contacts (condition numbers 0.8 to 3.3 x 10^4).
+- **The warm starts there are poor.** In a stored run of 31 steps of one episode, the warm start was 9 to
+  74 % of the solution's norm away from it (solution to 1e-7), and the sweeps followed: 69 to 528. Every
+  4 to 5 steps the main solve's total normal force halved (132 -> 72 -> 125, scaled units) at a step where
+  contacts joined (134 -> 142), and that step needed 5 to 7 projection passes; over a whole run, a step
+  after 5, 6 or 7 passes takes 1.4 to 1.6 times the sweeps of the step itself. The contact set flickers by
+  5 to 22 contacts from one step to the next.
+- **Measured, not kept** (commit b001fe2; this edition's figures are of the code before it):
+  - The contacts listed along the coil (a self contact at its lower-numbered segment), so that a sweep
+    visits neighbouring contacts, the most strongly coupled, one after the other: 27 824 -> 22 301 sweeps
+    on the forty problems (-20 %). And the sliding Newton turning a unit slip direction by rational
+    (Cayley) rotations, without `atan2` or `sincos`: `BM_GaussSeidel/0` 881 -> 845 and 997 -> 939 us (two
+    rounds, the two builds in turn, -4 to -6 %).
+  - Over thirteen trajectories (the shipped one and the catheter tilted by 1.5, 3 and 6 degrees either
+    way about x and about y, `make bench` on b001fe2 against the table above): pooled median 1.03 ms,
+    pooled p99 12.9 ms, 212 steps stopped at 500 sweeps; run two at a time against the code before, the
+    sweeps fell by 6 % (5.11 M -> 4.80 M). The shipped trajectory got a dense episode (p99 24.2 ms, 58
+    capped steps; median 0.97 ms), and the five-coil embolization was worse: its second coil reached an
+    11.2 um overlap with 46 sub-stepped steps, its last coil 135 steps/s (234 before). As on the tenth
+    day, a gain per problem that the whole runs do not show, with the embolization's 1 um lost, is not
+    taken as the default.
+  - Passes that leave the velocities as the main correction set them (a pass moves the coil; its
+    displacement over h made a velocity that threw the segment back off the wall, an impact with
+    restitution where Signorini's law is inelastic), with the two changes above: over the thirteen
+    trajectories 4.23 M sweeps, 41 capped steps, pooled p99 8.6 ms (run two at a time), the best of the
+    day. But in the five-coil embolization the last coil jammed from its first 0.3 mm on: the detached
+    fourth coil's end lay at the catheter's exit, and a detached coil does not move. With the bounce, that
+    end had drifted off in the 0.6 s of settling. Not taken until detached coils can be pushed aside.
+  - With those passes, also the passes' forces in the next step's warm start: 4.89 M sweeps, 192 capped;
+    or a contact's force kept for two steps where it leaves the set (the flicker): 3.86 M, 184.
+  - Sweep orders on the forty problems: backward 24 368 sweeps; over relaxation 1.3 38 619, 1.6 65 199;
+    under relaxation 0.8 25 230, 0.7 25 445; along the coil and accelerated together 13 963. On seven
+    trajectories: forward and backward sweeps in turn 6.61 M sweeps (2.56 M before), 2065 capped; backward
+    2.16 M, 151; self contacts first 2.29 M, 266; over relaxation 1.3 2.54 M, 162.
+- **Kept:** `make bench` runs thirteen trajectories (the six tilts of 1.5 and -6 degrees added); a test of
+  the sliding law on 500 contacts whose compliance couples normal and tangential directions (the old
+  tests had isotropic W only; it fails when the slip direction is not searched); the Verlet-list test
+  takes a contact at a node as either segment's (the two are equally deep to round-off, and a trajectory
+  of the day had them swap).
+
 What is left: at the median (about 60 contacts) the step is about 0.15 ms of free motion, 0.27 ms of
 main detection, 0.15 ms of compliance, 0.1 ms of solve and 0.31 ms of passes (ninth day, 50 mm, fast host).
 Detection, main and in the passes, is the largest part: about 9 fresh candidate lists a main detection
@@ -543,7 +592,9 @@ forces into the free motion removes most passes but, measured, costs more in the
 does keeping a loaded segment's wall contact (seventh day), and so does a wider band for the passes'
 contacts (fourth and eighth days). The p99 is set by dense episodes of some trajectories (tenth day): 110
 to 190 contacts with a near-singular normal problem, where the sweeps, accelerated or not, run to their
-cap. What would meet it is a solver whose work does not grow with that conditioning: a Newton method on
+cap, from warm starts that the flickering contact set and the passes' bounce spoil (eleventh day).
+Passes without the bounce took most episodes away but need detached coils that can be pushed aside;
+that, then the sweep order along the coil, is the next step. What would meet it is a solver whose work does not grow with that conditioning: a Newton method on
 the whole nonsmooth problem (Alart-Curnier, or the Fischer-Burmeister function) with the sweeps as its
 fallback, or a regularised normal problem (a compliance floor that makes the problem well posed, a
 physical choice that changes the model); neither was started. The five-coil embolization needs detached coils that move."""
@@ -693,8 +744,9 @@ def main():
             pooled = [float(r["step_time_ms"]) for rows, _ in runs.values() for r in rows]
             unconverged = {k: sum(1 for r in rows if int(r["iterations"]) >= 500) for k, (rows, _) in runs.items()}
             add("")
-            add(f"Over other trajectories: the same deployment with the catheter tilted by 3, -3 and 6 degrees "
-                f"about x and about y (`sphere-3d-tilt-*` in the table above) and the shipped one, "
+            tilts = ", ".join(k[len("sphere-3d-tilt-"):] for k in sorted(tilted))
+            add(f"Over other trajectories: the same deployment with the catheter tilted about x or y by the "
+                f"degrees named ({tilts}; `sphere-3d-tilt-*` in the table above) and the shipped one, "
                 f"{len(runs)} runs: p99 per run {p99s[0]:.2f} to {p99s[-1]:.2f} ms (median of the runs "
                 f"{statistics.median(p99s):.2f} ms); all {len(pooled)} steps pooled: median "
                 f"{statistics.median(pooled):.2f} ms, p99 {percentile(pooled, 0.99):.2f} ms; p99 <= 4 ms in every run: "

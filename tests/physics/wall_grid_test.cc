@@ -237,7 +237,6 @@ TEST(WallGrid, LowerBoundNeverExceedsTheDistance) {
 // while they still cover what it needs (a Verlet list): along a deployment
 // into a bumpy sphere, its contacts are those of a detection that gathers
 // every list afresh, step after step, and lists were in fact taken again.
-// Both lists run along the coil.
 TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   const int elements = 60;
   const SimModel model = CoilInWall(RestShapeKind::kThreeD, 30e-3, elements, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
@@ -252,7 +251,7 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   StepInput input;
   input.tip_pose = tip;
   input.push_speed_m_per_s = 30e-3;
-  int compared = 0, stale_lists = 0, self_contacts_seen = 0;
+  int compared = 0, stale_lists = 0;
   for (int step = 0; step < 900; ++step) {
     Step(model, input, &run);
     ASSERT_NE(run.stats.status, StepStatus::kNonFinite);
@@ -277,15 +276,6 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
     DetectCollisions(model, start, model.contact.alarm_distance_m, &kept);
     DetectCollisions(model, start, model.contact.alarm_distance_m, &fresh);
     ASSERT_EQ(kept.contacts.size(), fresh.contacts.size()) << "step " << step;
-    // Listed along the coil (a self contact at its lower-numbered segment),
-    // the order the Gauss-Seidel sweeps visit them in.
-    for (size_t i = 1; i < fresh.contacts.size(); ++i) {
-      auto along = [](const Contact& c) {
-        return c.kind == ContactKind::kSelf ? std::min(c.element, c.other_element) : c.element;
-      };
-      EXPECT_LE(along(fresh.contacts[i - 1]), along(fresh.contacts[i])) << "step " << step << " contact " << i;
-      self_contacts_seen += fresh.contacts[i].kind == ContactKind::kSelf;
-    }
     for (size_t i = 0; i < kept.contacts.size(); ++i) {
       const Contact& a = kept.contacts[i];
       const Contact& b = fresh.contacts[i];
@@ -308,7 +298,6 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   }
   EXPECT_GT(compared, 300);
   EXPECT_GT(stale_lists, 300);
-  EXPECT_GT(self_contacts_seen, 50);  // the order was checked among both kinds
 }
 
 // A straight coil of 10 beams (5 mm) in the smooth 6 mm sphere (its wall
