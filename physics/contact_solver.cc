@@ -302,8 +302,8 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
   for (Eigen::Index c = 0; c < m; ++c) {
     diagonal[c] = w.Diagonal(static_cast<int>(c));
     factors[c].compute(diagonal[c]);
-    slip_angle[c] = std::numeric_limits<double>::quiet_NaN();
   }
+  if (params.accelerate) std::fill_n(slip_angle.begin(), m, std::numeric_limits<double>::quiet_NaN());
   w.Displacements(q, r, u);
   const double scale = 1.0 + q.norm();
   // Inside the loop the residual is exact only at or below the tolerance
@@ -331,10 +331,10 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
       double no_hint = std::numeric_limits<double>::quiet_NaN();  // plain sweeps: from the stick direction
       SolveLocal(a, factors[c], b, mu[c], &rc, params.accelerate ? &slip_angle[c] : &no_hint);
       const V3 delta = rc - old;
-      const bool moved = delta.squaredNorm() > 0.0;
-      if (params.accelerate) change.segment<3>(3 * c) = moved ? delta : V3::Zero();  // what was applied
-      if (moved) {
-        change2 += delta.squaredNorm();
+      const double delta2 = delta.squaredNorm();
+      if (params.accelerate) change.segment<3>(3 * c) = delta2 > 0.0 ? delta : V3::Zero();  // what was applied
+      if (delta2 > 0.0) {
+        change2 += delta2;
         r.segment<3>(3 * c) = rc;
         u.noalias() += ColumnOf(w, static_cast<int>(c), 3 * m) * delta;
       }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the benchmarks, keeps their outputs under BUILD/bench/ and writes
-# docs/BENCHMARKS.md (scripts/bench_report.py). Takes 20 to 45 minutes on the
+# docs/BENCHMARKS.md (scripts/bench_report.py). Takes 15 to 45 minutes on the
 # 2-core machine: most of it is the whole deployments (set COILSIM_BENCH_QUICK=1
 # to skip them; COILSIM_BENCH_KEEP=1 keeps a whole deployment whose result is
 # already in BUILD/bench/, from an earlier run of the same code). The five-coil

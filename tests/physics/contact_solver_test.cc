@@ -202,11 +202,9 @@ Eigen::MatrixXd TautWireCompliance(int m) {
   return w;
 }
 
-// Contacts along a taut wire fixed at both ends: W is the wire's compliance
-// between the contact points, the inverse of the string's stiffness matrix
-// (tridiagonal 2, -1), in each direction (tangential half the normal), plus
-// a little local compliance. Its condition number grows as m^2 (about
-// 4 10^2 for the normal part at m = 36): the sweeps contract slowly, as where parallel turns of the coil
+// Contacts along a taut wire fixed at both ends (TautWireCompliance). W's
+// condition number grows as m^2 (about 4 10^2 for the normal part at
+// m = 36): the sweeps contract slowly, as where parallel turns of the coil
 // press on each other. A known answer is built in: contacts that stick (r
 // inside the cone, u = 0), slide (r on the cone's boundary opposite the
 // slip, u_n = 0, u_T = lambda (cos, sin)) or are open (r = 0, u_n > 0); q is
