@@ -82,7 +82,7 @@ struct ContactParams {
   // times the solve time and 575 of its steps stopped at 500 sweeps
   // unconverged, for a CESR within the spread of round-off-level changes
   // (docs/BENCHMARKS.md).
-  ContactSolverParams solver{1e-3, 500};  // plain sweeps (ContactSolverParams::accelerate)
+  ContactSolverParams solver{1e-3, 500, false, 8};  // sweeps with 8 focused rounds, not accelerated (ContactSolverParams)
 };
 
 }  // namespace coilsim::physics

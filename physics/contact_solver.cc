@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <vector>
 
 namespace coilsim::physics {
@@ -224,6 +225,21 @@ double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::Vecto
   return NaturalMapResidual(problem.q, problem.mu, r, u);
 }
 
+int MostChanged(const double* change, const int* candidates, int n, int k, int* order) {
+  std::copy(candidates, candidates + n, order);
+  if (k < n) {
+    std::nth_element(order, order + (k - 1), order + n, [&](int x, int y) { return change[x] > change[y]; });
+  } else {
+    k = n;
+  }
+  int kept = 0;
+  for (int i = 0; i < k; ++i) {
+    if (change[order[i]] > 0.0) order[kept++] = order[i];
+  }
+  std::sort(order, order + kept);
+  return kept;
+}
+
 ContactSolverStats SolveContacts(const LocalContactProblem& problem, const ContactSolverParams& params,
                                  Eigen::VectorXd* r, Eigen::VectorXd* u) {
   const int m = problem.contact_count;
@@ -294,10 +310,17 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
   // Each contact's slip angle in the last sweep (NaN: it did not slide),
   // where the next accelerated sweep's local solve starts looking for it.
   thread_local std::vector<double> slip_angle;
+  // Each contact's squared change of force at its last local solve, and
+  // the contacts a focused round visits (plain sweeps with focus_rounds).
+  thread_local std::vector<double> last_change;
+  thread_local std::vector<int> moved, focus;  // the contacts the sweep changed; a round's
   if (factors.size() < static_cast<size_t>(m)) {
     factors.resize(std::max<size_t>(m, 1024));
     diagonal.resize(factors.size());
     slip_angle.resize(factors.size());
+    last_change.resize(factors.size());
+    moved.resize(factors.size());
+    focus.resize(factors.size());
   }
   for (Eigen::Index c = 0; c < m; ++c) {
     diagonal[c] = w.Diagonal(static_cast<int>(c));
@@ -320,23 +343,46 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
     u_before.resize(size);
   }
   double previous_change2 = -1.0;  // |change|^2 of the last sweep; < 0: none yet
+  // One local solve of contact c, the others fixed; returns |change|^2.
+  auto relax = [&](Eigen::Index c, double* slip_hint) {
+    const M3& a = diagonal[c];
+    const V3 old = r.segment<3>(3 * c);
+    const V3 b = u.segment<3>(3 * c) - a * old;  // free displacement of this contact, others fixed
+    V3 rc = old;
+    SolveLocal(a, factors[c], b, mu[c], &rc, slip_hint);
+    const V3 delta = rc - old;
+    const double delta2 = delta.squaredNorm();
+    if (params.accelerate) change.segment<3>(3 * c) = delta2 > 0.0 ? delta : V3::Zero();  // what was applied
+    if (delta2 > 0.0) {
+      r.segment<3>(3 * c) = rc;
+      u.noalias() += ColumnOf(w, static_cast<int>(c), 3 * m) * delta;
+    }
+    last_change[c] = delta2;
+    return delta2;
+  };
+  const bool focused = !params.accelerate && params.focus_rounds > 0 && params.focus_size > 0 &&
+                       params.focus_repeats > 0;
   while (stats.residual > params.tolerance && stats.iterations < params.max_iterations) {
     if (params.accelerate) u_before.head(3 * m) = u;
     double change2 = 0.0;
+    int moved_count = 0;
     for (Eigen::Index c = 0; c < m; ++c) {
-      const M3& a = diagonal[c];
-      const V3 old = r.segment<3>(3 * c);
-      const V3 b = u.segment<3>(3 * c) - a * old;  // free displacement of this contact, others fixed
-      V3 rc = old;
       double no_hint = std::numeric_limits<double>::quiet_NaN();  // plain sweeps: from the stick direction
-      SolveLocal(a, factors[c], b, mu[c], &rc, params.accelerate ? &slip_angle[c] : &no_hint);
-      const V3 delta = rc - old;
-      const double delta2 = delta.squaredNorm();
-      if (params.accelerate) change.segment<3>(3 * c) = delta2 > 0.0 ? delta : V3::Zero();  // what was applied
-      if (delta2 > 0.0) {
-        change2 += delta2;
-        r.segment<3>(3 * c) = rc;
-        u.noalias() += ColumnOf(w, static_cast<int>(c), 3 * m) * delta;
+      const double delta2 = relax(c, params.accelerate ? &slip_angle[c] : &no_hint);
+      change2 += delta2;
+      if (delta2 > 0.0) moved[moved_count++] = static_cast<int>(c);
+    }
+    const double budget = params.focus_budget * moved_count;  // local solves the rounds may spend
+    double spent = 0.0;
+    for (int round = 0; focused && round < params.focus_rounds && spent < budget; ++round) {
+      const int k = MostChanged(last_change.data(), moved.data(), moved_count, params.focus_size, focus.data());
+      if (k == 0) break;  // nothing moves
+      spent += static_cast<double>(k) * params.focus_repeats;
+      for (int repeat = 0; repeat < params.focus_repeats; ++repeat) {
+        for (int i = 0; i < k; ++i) {
+          double no_hint = std::numeric_limits<double>::quiet_NaN();
+          relax(focus[i], &no_hint);
+        }
       }
     }
     ++stats.iterations;

@@ -48,6 +48,24 @@ struct ContactSolverParams {
   // embolization reached a 100 um overlap, docs/BENCHMARKS.md, tenth day),
   // so it is off by default.
   bool accelerate = false;
+  // Focused rounds after each plain sweep (not with `accelerate`): up to
+  // `focus_rounds` rounds, each solving again, in list order and
+  // `focus_repeats` times, the `focus_size` contacts whose force changed the
+  // most at their last local solve, among those the sweep changed. Where
+  // turns pressed on the wall slide against each other, the error a sweep
+  // leaves sits in a few dozen contacts, and the sweeps spend most of their
+  // column updates on contacts that have settled. Each solve that changes a
+  // force is a column update of u (O(m)), as in the sweep, so the rounds
+  // stop once they have solved `focus_budget` times as many contacts as the
+  // sweep changed: where most of hundreds of contacts are open (a dense
+  // pack), a sweep is cheap and the rounds would cost more than they save.
+  // The stopping test is unchanged (after each sweep and its rounds, over
+  // all contacts). 0 rounds: plain sweeps only. Measured in
+  // docs/BENCHMARKS.md (twelfth day).
+  int focus_rounds = 0;
+  int focus_size = 10;
+  int focus_repeats = 1;
+  double focus_budget = 2.0;
 };
 
 enum class ContactSolverStatus { kConverged, kMaxIterations, kNonFinite };
@@ -103,6 +121,12 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
 double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::VectorXd& r, const Eigen::VectorXd& u);
 double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& mu,
                           const Eigen::Ref<const Eigen::VectorXd>& r, const Eigen::Ref<const Eigen::VectorXd>& u);
+
+// The focused rounds' choice (ContactSolverParams::focus_rounds): of the
+// n candidates (contact indices), the k with the largest change[c] (all n
+// when k >= n), less those whose change is 0, written to the front of
+// `order` (which holds n ints) in increasing order of c; returns how many.
+int MostChanged(const double* change, const int* candidates, int n, int k, int* order);
 
 // Projection onto the Coulomb cone {|x_T| <= mu x_n}.
 Eigen::Vector3d ProjectOntoCone(const Eigen::Vector3d& x, double mu);

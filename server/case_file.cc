@@ -209,6 +209,10 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   cp.self_friction = r.Number(contact, "self_friction", "case.contact", cp.self_friction);
   cp.solver.tolerance = r.Number(contact, "tolerance", "case.contact", cp.solver.tolerance);
   cp.solver.accelerate = r.Bool(contact, "accelerate", "case.contact", cp.solver.accelerate);
+  cp.solver.focus_rounds = r.WholeNumber(contact, "focus_rounds", "case.contact", cp.solver.focus_rounds, 0, 100);
+  cp.solver.focus_size = r.WholeNumber(contact, "focus_size", "case.contact", cp.solver.focus_size, 1, 10000);
+  cp.solver.focus_repeats = r.WholeNumber(contact, "focus_repeats", "case.contact", cp.solver.focus_repeats, 1, 100);
+  cp.solver.focus_budget = r.Number(contact, "focus_budget", "case.contact", cp.solver.focus_budget);
   const double max_iterations = r.Number(contact, "max_iterations", "case.contact", cp.solver.max_iterations);
   const double max_contacts = r.Number(contact, "max_contacts", "case.contact", cp.max_contacts);
   cp.projection_passes = r.WholeNumber(contact, "projection_passes", "case.contact", cp.projection_passes, 0, 100);
@@ -216,10 +220,10 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
       r.WholeNumber(contact, "projection_stall_passes", "case.contact", cp.projection_stall_passes, 1, 100);
   cp.jam_substeps = r.WholeNumber(contact, "jam_substeps", "case.contact", cp.jam_substeps, 1, 100);
   if (r.ok() && !(cp.alarm_distance_m > 0.0 && cp.wall_friction >= 0.0 && cp.self_friction >= 0.0 &&
-                  cp.solver.tolerance > 0.0 && max_iterations >= 1 && max_iterations <= 1e6 && max_contacts >= 1 &&
-                  max_contacts <= 5000)) {
-    r.Fail("case.contact: alarm_distance_mm and tolerance must be > 0, frictions >= 0, max_iterations 1..1e6, "
-           "max_contacts 1..5000");
+                  cp.solver.tolerance > 0.0 && cp.solver.focus_budget >= 0.0 && max_iterations >= 1 &&
+                  max_iterations <= 1e6 && max_contacts >= 1 && max_contacts <= 5000)) {
+    r.Fail("case.contact: alarm_distance_mm and tolerance must be > 0, frictions and focus_budget >= 0, "
+           "max_iterations 1..1e6, max_contacts 1..5000");
   }
   cp.solver.max_iterations = static_cast<int>(max_iterations);
   cp.max_contacts = static_cast<int>(max_contacts);

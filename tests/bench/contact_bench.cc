@@ -87,8 +87,8 @@ BENCHMARK(BM_DenseSphereStep)->Arg(50)->Arg(85)->Unit(benchmark::kMillisecond)->
 // passes, so that the step's storage holds them, scaled as the solver sees
 // them), from a cold start (the step warm-starts it from the last step's
 // forces, and takes fewer sweeps). The time a sweep costs is the time over
-// the sweeps it reports. Argument: 0 plain sweeps (the default), 1
-// accelerated (NNCG), on the same W.
+// the sweeps it reports. Argument: 0 the default (sweeps with focused
+// rounds), 1 accelerated (NNCG), 2 plain sweeps alone, on the same W.
 void BM_GaussSeidel(benchmark::State& state) {
   struct Problem {
     physics::ContactSolverParams solver;
@@ -114,7 +114,8 @@ void BM_GaussSeidel(benchmark::State& state) {
   const int m = static_cast<int>(mu.size());
   Eigen::VectorXd r(3 * m), u(3 * m);
   physics::ContactSolverParams params = problem.solver;
-  params.accelerate = state.range(0) != 0;
+  params.accelerate = state.range(0) == 1;
+  if (state.range(0) == 2) params.focus_rounds = 0;
   int sweeps = 0;
   for (auto _ : state) {
     r.setZero();
@@ -124,7 +125,7 @@ void BM_GaussSeidel(benchmark::State& state) {
   state.counters["contacts"] = m;
   state.counters["sweeps"] = sweeps;
 }
-BENCHMARK(BM_GaussSeidel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GaussSeidel)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace coilsim

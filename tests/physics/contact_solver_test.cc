@@ -202,55 +202,145 @@ Eigen::MatrixXd TautWireCompliance(int m) {
   return w;
 }
 
-// Contacts along a taut wire fixed at both ends (TautWireCompliance). W's
-// condition number grows as m^2 (about 4 10^2 for the normal part at
-// m = 36): the sweeps contract slowly, as where parallel turns of the coil
-// press on each other. A known answer is built in: contacts that stick (r
-// inside the cone, u = 0), slide (r on the cone's boundary opposite the
-// slip, u_n = 0, u_T = lambda (cos, sin)) or are open (r = 0, u_n > 0); q is
-// then u - W r. Both solvers must find that answer, and the accelerated
-// sweeps must need markedly fewer of them (plain 171, accelerated 102 when
-// written).
-TEST(ContactSolver, AcceleratedSweepsFindAKnownAnswerInFewerSweeps) {
-  const int m = 36;
-  const double mu = 0.3;
-  const Eigen::MatrixXd w = TautWireCompliance(m);
-  Eigen::VectorXd r_star = Eigen::VectorXd::Zero(3 * m), u_star = Eigen::VectorXd::Zero(3 * m);
+// A known answer on contacts along a taut wire (TautWireCompliance):
+// contacts that stick (r inside the cone, u = 0), slide (r on the cone's
+// boundary opposite the slip, u_n = 0, u_T = lambda (cos, sin)) or are open
+// (r = 0, u_n > 0), in turn; q is then u - W r.
+struct KnownAnswer {
+  Eigen::MatrixXd w;
+  Eigen::VectorXd q, mu, r, u;
+};
+
+KnownAnswer TautWireKnownAnswer(int m, double mu) {
+  KnownAnswer k;
+  k.w = TautWireCompliance(m);
+  k.r = Eigen::VectorXd::Zero(3 * m);
+  k.u = Eigen::VectorXd::Zero(3 * m);
   for (int c = 0; c < m; ++c) {
     const double rn = 1.0 + 0.5 * std::sin(0.7 * c);
     const double angle = 1.3 * c;
     const Eigen::Vector2d slip(std::cos(angle), std::sin(angle));
     switch (c % 3) {
       case 0:  // sticks at 60 % of its cone
-        r_star.segment<3>(3 * c) << rn, 0.6 * mu * rn * slip[0], 0.6 * mu * rn * slip[1];
+        k.r.segment<3>(3 * c) << rn, 0.6 * mu * rn * slip[0], 0.6 * mu * rn * slip[1];
         break;
       case 1:  // slides along `slip`
-        r_star.segment<3>(3 * c) << rn, -mu * rn * slip[0], -mu * rn * slip[1];
-        u_star.segment<2>(3 * c + 1) = 0.05 * slip;
+        k.r.segment<3>(3 * c) << rn, -mu * rn * slip[0], -mu * rn * slip[1];
+        k.u.segment<2>(3 * c + 1) = 0.05 * slip;
         break;
       default:  // open
-        u_star[3 * c] = 0.1;
-        u_star.segment<2>(3 * c + 1) = 0.02 * slip;
+        k.u[3 * c] = 0.1;
+        k.u.segment<2>(3 * c + 1) = 0.02 * slip;
     }
   }
-  const Eigen::VectorXd q = u_star - w * r_star;
-  const Eigen::VectorXd mus = Eigen::VectorXd::Constant(m, mu);
+  k.q = k.u - k.w * k.r;
+  k.mu = Eigen::VectorXd::Constant(m, mu);
+  return k;
+}
+
+// Contacts along a taut wire fixed at both ends (TautWireCompliance). W's
+// condition number grows as m^2 (about 4 10^2 for the normal part at
+// m = 36): the sweeps contract slowly, as where parallel turns of the coil
+// press on each other. Both solvers must find the known answer, and the
+// accelerated sweeps must need markedly fewer of them (plain 171,
+// accelerated 102 when written).
+TEST(ContactSolver, AcceleratedSweepsFindAKnownAnswerInFewerSweeps) {
+  const int m = 36;
+  const KnownAnswer k = TautWireKnownAnswer(m, 0.3);
   int sweeps[2] = {0, 0};
   for (const bool accelerate : {false, true}) {
     SCOPED_TRACE(accelerate ? "accelerated" : "plain");
     ContactSolverParams params{1e-10, 20000};
     params.accelerate = accelerate;
     Eigen::VectorXd r = Eigen::VectorXd::Zero(3 * m), u(3 * m);
-    const ContactSolverStats s = SolveContacts(w, q, mus, params, r, u);
+    const ContactSolverStats s = SolveContacts(k.w, k.q, k.mu, params, r, u);
     ASSERT_EQ(s.status, ContactSolverStatus::kConverged);
-    EXPECT_LT((r - r_star).norm(), 1e-6 * r_star.norm());
-    EXPECT_LT((u - u_star).norm(), 1e-6 * u_star.norm());
+    EXPECT_LT((r - k.r).norm(), 1e-6 * k.r.norm());
+    EXPECT_LT((u - k.u).norm(), 1e-6 * k.u.norm());
     EXPECT_EQ(s.sticking, m / 3);
     EXPECT_EQ(s.sliding, m / 3);
     EXPECT_EQ(s.open, m / 3);
     sweeps[accelerate] = s.iterations;
   }
   EXPECT_LT(sweeps[1], 0.75 * sweeps[0]) << "plain " << sweeps[0] << ", accelerated " << sweeps[1];
+}
+
+// Counts the block columns the solver reads (each is a column update of u,
+// or a term of W r).
+class ColumnReads : public ComplianceColumns {
+ public:
+  explicit ColumnReads(const Eigen::MatrixXd& w) : w_(w) {}
+  Eigen::Matrix3d Diagonal(int c) override { return w_.block<3, 3>(3 * c, 3 * c); }
+  const double* Column(int c, Eigen::Index* stride) override {
+    ++reads_;
+    *stride = w_.outerStride();
+    return w_.data() + 3 * c * w_.outerStride();
+  }
+  long reads() const { return reads_; }
+
+ private:
+  const Eigen::MatrixXd& w_;
+  long reads_ = 0;
+};
+
+// The focused rounds where the error sits in a few contacts, as after a
+// step where some contacts joined: a warm start that is the known answer
+// but for six neighbouring contacts (forces off by 50 %, slip directions
+// turned) on a wire of 90. Plain and focused sweeps find the known answer;
+// the focused rounds (the coil's parameters), which solve the contacts that
+// still change again and again instead of the settled ones, read markedly
+// fewer columns (plain 18 460, focused 9 532 when written), and each contact
+// still meets the same stopping test.
+TEST(ContactSolver, FocusedRoundsFindAKnownAnswerWithFewerColumnUpdates) {
+  const int m = 90;
+  const KnownAnswer k = TautWireKnownAnswer(m, 0.3);
+  Eigen::VectorXd warm = k.r;
+  for (int c = 40; c < 46; ++c) {
+    const Eigen::Vector3d rc = k.r.segment<3>(3 * c);
+    const Eigen::Vector2d t(-rc[2], rc[1]);  // the tangential force turned by 90 degrees
+    warm.segment<3>(3 * c) << 1.5 * rc[0] + 0.3, t[0], t[1];
+  }
+  long reads[2] = {0, 0};
+  for (const int rounds : {0, 8}) {
+    SCOPED_TRACE(rounds == 0 ? "plain" : "focused");
+    ContactSolverParams params{1e-10, 50000};
+    params.focus_rounds = rounds;  // the other focus parameters as the coil's (their defaults)
+    ColumnReads columns(k.w);
+    Eigen::VectorXd r = warm, u(3 * m);
+    const ContactSolverStats s = SolveContacts(columns, k.q, k.mu, params, r, u);
+    ASSERT_EQ(s.status, ContactSolverStatus::kConverged);
+    EXPECT_LT(NaturalMapResidual(k.q, k.mu, r, u), 1e-10);
+    EXPECT_LT((r - k.r).norm(), 1e-6 * k.r.norm());
+    EXPECT_LT((u - k.u).norm(), 1e-6 * k.u.norm());
+    EXPECT_EQ(s.sticking, m / 3);
+    EXPECT_EQ(s.sliding, m / 3);
+    reads[rounds > 0] = columns.reads();
+  }
+  EXPECT_LT(reads[1], 0.6 * reads[0]) << "plain " << reads[0] << ", focused " << reads[1];
+}
+
+// The focused rounds' choice: among the candidates, the k largest
+// changes, in the contacts' order, never one that did not change.
+TEST(ContactSolver, MostChangedPicksTheLargestChangesInListOrder) {
+  const double change[8] = {0.0, 5.0, 1.0, 7.0, 0.5, 6.0, 2.0, 0.0};
+  const int all[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  int order[8];
+  ASSERT_EQ(MostChanged(change, all, 8, 3, order), 3);
+  EXPECT_EQ(order[0], 1);
+  EXPECT_EQ(order[1], 3);
+  EXPECT_EQ(order[2], 5);
+  ASSERT_EQ(MostChanged(change, all, 8, 1, order), 1);
+  EXPECT_EQ(order[0], 3);
+  const int some[4] = {6, 4, 2, 0};  // candidates in any order
+  ASSERT_EQ(MostChanged(change, some, 4, 2, order), 2);
+  EXPECT_EQ(order[0], 2);
+  EXPECT_EQ(order[1], 6);
+  ASSERT_EQ(MostChanged(change, some, 4, 10, order), 3);  // k >= n: all that changed
+  EXPECT_EQ(order[0], 2);
+  EXPECT_EQ(order[1], 4);
+  EXPECT_EQ(order[2], 6);
+  const double none[4] = {0.0, 0.0, 0.0, 0.0};
+  EXPECT_EQ(MostChanged(none, all, 4, 2, order), 0);
 }
 
 // W given by columns (as W by parts gives it) and W dense: with the
