@@ -310,10 +310,11 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
   // Each contact's slip angle in the last sweep (NaN: it did not slide),
   // where the next accelerated sweep's local solve starts looking for it.
   thread_local std::vector<double> slip_angle;
-  // Each contact's squared change of force at its last local solve, and
-  // the contacts a focused round visits (plain sweeps with focus_rounds).
+  // For the focused rounds (plain sweeps with focus_rounds): each contact's
+  // squared change of force at its last local solve, the contacts the last
+  // sweep changed, and a round's choice among them.
   thread_local std::vector<double> last_change;
-  thread_local std::vector<int> moved, focus;  // the contacts the sweep changed; a round's
+  thread_local std::vector<int> moved, focus;
   if (factors.size() < static_cast<size_t>(m)) {
     factors.resize(std::max<size_t>(m, 1024));
     diagonal.resize(factors.size());

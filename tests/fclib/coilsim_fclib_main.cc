@@ -1,4 +1,4 @@
-// coilsim-fclib FILE.hdf5 [--tol 1e-8] [--max-iter N] [--solution OUT.json] [--accelerate]
+// coilsim-fclib FILE.hdf5 [--tol 1e-8] [--max-iter N] [--solution OUT.json] [--accelerate | --focus]
 //
 // Solves one FCLIB problem (local or global) with the contact solver and
 // prints one JSON object: contacts, iterations, residual, converged, time_s
@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "physics/contact.h"
 #include "physics/contact_solver.h"
 #include "tests/fclib/fclib_problem.h"
 
@@ -25,13 +26,15 @@ namespace {
 constexpr int kDefaultMaxIterations = 100000;
 
 void PrintUsage(std::ostream& out) {
-  out << "usage: coilsim-fclib FILE.hdf5 [--tol T] [--max-iter N] [--solution OUT.json] [--accelerate]\n"
+  out << "usage: coilsim-fclib FILE.hdf5 [--tol T] [--max-iter N] [--solution OUT.json] [--accelerate | --focus]\n"
          "  --tol T            natural-map residual to reach (default 1e-8)\n"
          "  --max-iter N       Gauss-Seidel sweeps at most (default "
       << kDefaultMaxIterations
       << ")\n"
          "  --solution OUT     write r, u (and v for a global problem) as JSON\n"
          "  --accelerate       accelerated sweeps (NNCG; default: plain Gauss-Seidel)\n"
+         "  --focus            sweeps with the coil's focused rounds (8 rounds of the 10 contacts that\n"
+         "                     changed most, within twice the sweep's column updates)\n"
          "prints {contacts, iterations, residual, converged, time_s}; exit 0 converged, 1 not, 2 error\n";
 }
 
@@ -74,6 +77,10 @@ int main(int argc, char** argv) {
     }
     if (arg == "--accelerate") {
       params.accelerate = true;
+      continue;
+    }
+    if (arg == "--focus") {
+      params.focus_rounds = coilsim::physics::ContactParams{}.solver.focus_rounds;
       continue;
     }
     if (arg == "--tol" || arg == "--max-iter" || arg == "--solution") {

@@ -1,6 +1,7 @@
 // The contact solver on the FCLIB problems of ../shared/data/fclib (see
-// ../shared/data/README.md): each must reach the natural-map residual 1e-8,
-// recomputed here independently of the solver, and its answer must satisfy
+// ../shared/data/README.md), with plain sweeps and with the coil's focused
+// rounds: each must reach the natural-map residual 1e-8, recomputed here
+// independently of the solver, and its answer must satisfy
 // the Signorini and Coulomb conditions. The files' /solution and /guesses are
 // not used (they are no reference). Also: the reader's error messages.
 #include "tests/fclib/fclib_problem.h"
@@ -23,6 +24,7 @@
 #include <sstream>
 #include <string>
 
+#include "physics/contact.h"
 #include "physics/contact_solver.h"
 
 namespace coilsim::fclib {
@@ -138,74 +140,80 @@ TEST_P(FclibFileTest, SolvesToNaturalMapToleranceWithSignoriniCoulombAnswer) {
   ASSERT_EQ(p.mu.size(), p.contact_count);
   PrintProperties(problem);
 
-  physics::ContactSolverParams params;
-  params.tolerance = kTolerance;
-  params.max_iterations = kMaxIterations;
-  Eigen::VectorXd r = Eigen::VectorXd::Zero(3 * p.contact_count), u;
-  const auto start = std::chrono::steady_clock::now();
-  const physics::ContactSolverStats stats = physics::SolveContacts(p, params, &r, &u);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "[ solve    ] " << GetParam().file << ": " << stats.iterations << " sweeps, residual "
-            << stats.residual << ", " << seconds << " s, stick " << stats.sticking << " slide " << stats.sliding
-            << " open " << stats.open << std::endl;
-  RecordProperty("iterations", stats.iterations);
-  RecordProperty("residual", Scientific(stats.residual));
-  RecordProperty("time_s", Scientific(seconds));
+  // Plain sweeps, and sweeps with the coil's focused rounds (ContactParams).
+  for (const bool focused : {false, true}) {
+    SCOPED_TRACE(focused ? "focused rounds" : "plain sweeps");
+    physics::ContactSolverParams params;
+    params.tolerance = kTolerance;
+    params.max_iterations = kMaxIterations;
+    if (focused) params.focus_rounds = physics::ContactParams{}.solver.focus_rounds;
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(3 * p.contact_count), u;
+    const auto start = std::chrono::steady_clock::now();
+    const physics::ContactSolverStats stats = physics::SolveContacts(p, params, &r, &u);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << "[ solve    ] " << GetParam().file << (focused ? " (focused)" : " (plain)") << ": " << stats.iterations << " sweeps, residual "
+              << stats.residual << ", " << seconds << " s, stick " << stats.sticking << " slide " << stats.sliding
+              << " open " << stats.open << std::endl;
+    const std::string suffix = focused ? "_focused" : "";
+    RecordProperty("iterations" + suffix, stats.iterations);
+    RecordProperty("residual" + suffix, Scientific(stats.residual));
+    RecordProperty("time_s" + suffix, Scientific(seconds));
 
-  ASSERT_EQ(stats.status, physics::ContactSolverStatus::kConverged)
-      << stats.iterations << " sweeps, residual " << stats.residual;
-  ASSERT_EQ(r.size(), 3 * p.contact_count);
-  ASSERT_TRUE(r.allFinite());
+    ASSERT_EQ(stats.status, physics::ContactSolverStatus::kConverged)
+        << stats.iterations << " sweeps, residual " << stats.residual;
+    ASSERT_EQ(r.size(), 3 * p.contact_count);
+    ASSERT_TRUE(r.allFinite());
 
-  // u recomputed from r (the solver's u must agree).
-  const Eigen::VectorXd u_check = p.w * r + p.q;
-  const double scale = 1.0 + p.q.norm();
-  ASSERT_EQ(u.size(), u_check.size());
-  EXPECT_LE((u - u_check).norm(), 1e-10 * (scale + p.w.norm() * r.norm())) << "solver's u is not W r + q";
+    // u recomputed from r (the solver's u must agree).
+    const Eigen::VectorXd u_check = p.w * r + p.q;
+    const double scale = 1.0 + p.q.norm();
+    ASSERT_EQ(u.size(), u_check.size());
+    EXPECT_LE((u - u_check).norm(), 1e-10 * (scale + p.w.norm() * r.norm())) << "solver's u is not W r + q";
 
-  Eigen::VectorXd errors;
-  const double residual = OwnNaturalMap(p, r, u_check, &errors);
-  EXPECT_LE(residual, kTolerance);
-  EXPECT_NEAR(residual, physics::NaturalMapResidual(p, r, u_check), 1e-12);
+    Eigen::VectorXd errors;
+    const double residual = OwnNaturalMap(p, r, u_check, &errors);
+    EXPECT_LE(residual, kTolerance);
+    EXPECT_NEAR(residual, physics::NaturalMapResidual(p, r, u_check), 1e-12);
 
-  double r_scale = 0.0;
-  for (int a = 0; a < p.contact_count; ++a) r_scale = std::max(r_scale, r.segment<3>(3 * a).norm());
-  const double rounding = 1e-14 * (r_scale + scale);
-  int slipping = 0, sliding_checked = 0;
-  for (int a = 0; a < p.contact_count; ++a) {
-    const double mu = p.mu[a];
-    const double rn = r[3 * a], un = u_check[3 * a];
-    const Eigen::Vector2d rt = r.segment<2>(3 * a + 1), ut = u_check.segment<2>(3 * a + 1);
-    const double rt_norm = rt.norm(), ut_norm = ut.norm();
-    EXPECT_GE(rn, -1e-10 * r_scale) << "contact " << a;
-    EXPECT_LE(rt_norm, mu * rn * (1.0 + 1e-8) + 1e-14 * r_scale) << "contact " << a << " outside the cone";
-    EXPECT_GE(un, -kTolerance * scale) << "contact " << a << " interpenetrates";
-    EXPECT_LE(std::abs(rn * un), kTolerance * scale * r_scale) << "contact " << a << " not complementary";
-    const double e = errors[a] + rounding;
-    // A contact that slips (|u_T| beyond its natural-map error) has r on the
-    // cone's boundary (within e) and r_T opposite to u_T: with the error e,
-    // sin(angle(r_T, -u_T)) <= e (1/|u_T| + 1/|r_T|).
-    if (rn > 1e-8 * r_scale && ut_norm > e) {
-      ++slipping;
-      EXPECT_LE((mu * rn - rt_norm) / std::sqrt(1.0 + mu * mu), e) << "slipping contact " << a << " inside the cone";
-      const double bound = rt_norm > 0.0 ? e * (1.0 / ut_norm + 1.0 / rt_norm) : INFINITY;
-      if (bound < 0.5) {
-        ++sliding_checked;
-        const double cross = rt[0] * ut[1] - rt[1] * ut[0];
-        EXPECT_LT(rt.dot(ut), 0.0) << "contact " << a << ": r_T not opposite u_T";
-        EXPECT_LE(std::abs(cross) / (rt_norm * ut_norm), bound) << "contact " << a << ": r_T not anti-parallel to u_T";
+    double r_scale = 0.0;
+    for (int a = 0; a < p.contact_count; ++a) r_scale = std::max(r_scale, r.segment<3>(3 * a).norm());
+    const double rounding = 1e-14 * (r_scale + scale);
+    int slipping = 0, sliding_checked = 0;
+    for (int a = 0; a < p.contact_count; ++a) {
+      const double mu = p.mu[a];
+      const double rn = r[3 * a], un = u_check[3 * a];
+      const Eigen::Vector2d rt = r.segment<2>(3 * a + 1), ut = u_check.segment<2>(3 * a + 1);
+      const double rt_norm = rt.norm(), ut_norm = ut.norm();
+      EXPECT_GE(rn, -1e-10 * r_scale) << "contact " << a;
+      EXPECT_LE(rt_norm, mu * rn * (1.0 + 1e-8) + 1e-14 * r_scale) << "contact " << a << " outside the cone";
+      EXPECT_GE(un, -kTolerance * scale) << "contact " << a << " interpenetrates";
+      EXPECT_LE(std::abs(rn * un), kTolerance * scale * r_scale) << "contact " << a << " not complementary";
+      const double e = errors[a] + rounding;
+      // A contact that slips (|u_T| beyond its natural-map error) has r on the
+      // cone's boundary (within e) and r_T opposite to u_T: with the error e,
+      // sin(angle(r_T, -u_T)) <= e (1/|u_T| + 1/|r_T|).
+      if (rn > 1e-8 * r_scale && ut_norm > e) {
+        ++slipping;
+        EXPECT_LE((mu * rn - rt_norm) / std::sqrt(1.0 + mu * mu), e) << "slipping contact " << a << " inside the cone";
+        const double bound = rt_norm > 0.0 ? e * (1.0 / ut_norm + 1.0 / rt_norm) : INFINITY;
+        if (bound < 0.5) {
+          ++sliding_checked;
+          const double cross = rt[0] * ut[1] - rt[1] * ut[0];
+          EXPECT_LT(rt.dot(ut), 0.0) << "contact " << a << ": r_T not opposite u_T";
+          EXPECT_LE(std::abs(cross) / (rt_norm * ut_norm), bound) << "contact " << a << ": r_T not anti-parallel to u_T";
+        }
       }
     }
-  }
-  std::cout << "[ checks   ] residual (own) " << residual << ", " << slipping << " contacts slip (|u_T| > their error), anti-parallel r_T/u_T checked on " << sliding_checked
-            << " (angle bound < 0.5)" << std::endl;
+    std::cout << "[ checks   ] residual (own) " << residual << ", " << slipping << " contacts slip (|u_T| > their error), anti-parallel r_T/u_T checked on " << sliding_checked
+              << " (angle bound < 0.5)" << std::endl;
 
-  if (problem.kind == ProblemKind::kGlobal) {
-    // The condensation undone: M v = H r + f and u = H^T v + w.
-    const Eigen::VectorXd v = problem.GlobalVelocity(r);
-    const Eigen::VectorXd rhs = problem.h * r + problem.f;
-    EXPECT_LE((problem.m * v - rhs).norm(), 1e-10 * (rhs.norm() + 1.0));
-    EXPECT_LE((problem.h.transpose() * v + problem.w - u_check).norm(), 1e-10 * (u_check.norm() + scale));
+    if (problem.kind == ProblemKind::kGlobal) {
+      // The condensation undone: M v = H r + f and u = H^T v + w.
+      const Eigen::VectorXd v = problem.GlobalVelocity(r);
+      const Eigen::VectorXd rhs = problem.h * r + problem.f;
+      EXPECT_LE((problem.m * v - rhs).norm(), 1e-10 * (rhs.norm() + 1.0));
+      EXPECT_LE((problem.h.transpose() * v + problem.w - u_check).norm(), 1e-10 * (u_check.norm() + scale));
+    }
   }
 }
 
