@@ -581,6 +581,63 @@ Eleventh day (what makes an episode; two changes to the sweeps measured, neither
   takes a contact at a node as either segment's (the two are equally deep to round-off, and a trajectory
   of the day had them swap).
 
+Twelfth day (focused rounds in the sweeps: the default now; every trajectory changes):
+
+- **Where a stalled solve's error sits.** On a stalled problem of the y+1.5 trajectory (134 contacts, 57
+  with a force at the end), the residual fell by half every 100 sweeps, and at every stage the contacts
+  that carried most of it were a run of sliding wall contacts of neighbouring segments (elements 21 to 27)
+  with a gap still open by 1e-2 d: a few dozen contacts, while a sweep visits all of them. Block sweeps
+  over groups of strongly coupled neighbours (2 to 16 contacts solved together to convergence) saved 15 to
+  30 % of the sweeps on 66 stored problems: not the lever.
+- **Focused rounds** (`ContactSolverParams::focus_rounds` and its companions; `contact.focus_rounds`,
+  `focus_size`, `focus_repeats`, `focus_budget` in a case file): after each sweep, up to 8 rounds, each
+  solving again the 10 contacts whose force changed most at their last local solve, among those the sweep
+  changed, in list order. Each such solve that changes a force is a column update of u, as in the sweep;
+  the rounds stop once they have solved twice as many contacts as the sweep changed. The stopping test is
+  the sweeps' (after each sweep and its rounds, over all contacts), and every answer is a local solve's.
+  In the projection passes (scalar, frictionless) the same rounds.
+- **On stored problems** (the real solver, dense W, best of three timings; the host noisy by +-20 %):
+  - 30 problems that had stopped at 500 sweeps (y+1.5 and x-6 trajectories): 1.17 -> 0.56 to 0.76 s,
+    all 30 converged (15 000 sweeps, all capped -> 4 000 to 4 800);
+  - every 50th problem of the shipped deployment (201, 26 sweeps on average): 107-118 -> 81-90 ms;
+  - 201 problems of the focused code's own shipped trajectory: 229-330 -> 140-175 ms;
+  - the five-coil embolization (400 to 700 contacts, most of them open against the detached coils, so a
+    sweep makes few column updates and the rounds cost as much as a sweep): a sample of every 50th step
+    1.08-1.71 -> 1.07-1.55 s; 107 of its hardest problems 2.2-3.1 -> 3.2-3.4 s (plain sweeps capped in 104
+    of them, the focused ones in 40). Without the budget the rounds made these 40 % slower; choosing among
+    all m contacts each round (a selection over 700) made them slower still. Hence the budget and the
+    choice among the contacts the sweep changed.
+  - Variants measured on the same sets: 4 rounds of 20 solved twice, 2 rounds of 20, 4 of 10, 8 of 5, with
+    the choice by the natural-map residual instead of the change (cost of the residuals over all contacts
+    at every round: slower), with a floor at a fraction of the largest change, with a minimum share of the
+    total change: within the noise or worse of the default.
+- **Over the thirteen trajectories** (run two at a time against the code before): sweeps 5.11 M -> 1.07 M,
+  steps stopped at 500 sweeps 146 -> 0, pooled p99 16.2 -> 8.6 ms, pooled median 1.20 -> 1.28 ms (the
+  focused runs beside the embolization rather than beside each other). Over three settings of the rounds
+  (4 of 20 twice, 6 of 10, the default) the pooled p99 was 8.2, 8.6 and 8.6 ms, no capped step in any; the
+  p99 per run of the default 4.4 to 20.2 ms: the tail that is left is no longer unconverged solves but
+  steps of 140 to 210 contacts whose solve still takes 100 to 130 sweeps, with passes of 3 to 5 ms.
+- **The five-coil embolization** with the default (beside the thirteen runs, so its rates are low): every
+  step within 1.0 um, 1 step taken again in sub-steps (66 before), 85 solves capped (693 before), CESR 0.37
+  (0.34). An earlier setting (6 rounds of 10, no budget) had its fourth coil reach a 4.3 um overlap once
+  and its last coil at 132 steps/s run alone (234 before): the budget was added for it.
+- **This edition's `make bench`** (7551be7; a slow spell of the host: `BM_FreeMotionStep/200` 220 us
+  against 180 us in the ninth session): the thirteen first-coil runs have p99 4.21 to 17.56 ms per run
+  (4.38 to 28.11 on the eleventh day), pooled median 1.19 and p99 8.02 ms (1.11 and 15.8), no solve at
+  500 sweeps (146). The shipped trajectory now has an episode near 95 mm (steps 9370 to 9663, 140
+  contacts, solves of 130 sweeps at 75 us a sweep): median 1.01, p99 12.34 ms (1.17 and 6.16). Four runs
+  are within 4.2 to 4.5 ms of p99, four above 9 ms. The five-coil embolization: last coil 226 steps/s
+  (234), all five coils within 1.0 um at every step, 1 step taken again in sub-steps (66), 81.9 s of wall
+  time (95.7). `BM_GaussSeidel` on one cold problem of 161 contacts: focused 11 sweeps in 1.02 ms, plain
+  24 in 1.07 ms.
+- **FCLIB** (an outside reference, to 1e-8, the same independent checks of the answer): Capsules 2302 ->
+  361 sweeps, 0.29 -> 0.066 s; LMGC PerioBox 815 -> 306 sweeps in the same 9 to 10 ms; Box stacks 23 ->
+  14 sweeps, 0.59 -> 0.79 ms; CubeH8 1 sweep either way (`fclib_test` runs each both ways;
+  `coilsim-fclib --focus`).
+- Tests: a known answer on a taut wire (stick, slide, open) from a warm start wrong in six contacts,
+  found with and without the rounds, the rounds reading fewer columns (18 460 -> 9 532 when written);
+  the choice of the contacts itself.
+
 What is left: at the median (about 60 contacts) the step is about 0.15 ms of free motion, 0.27 ms of
 main detection, 0.15 ms of compliance, 0.1 ms of solve and 0.31 ms of passes (ninth day, 50 mm, fast host).
 Detection, main and in the passes, is the largest part: about 9 fresh candidate lists a main detection
@@ -590,14 +647,15 @@ where the contacts leave it (fourth and eighth days): surfaces it moved apart ar
 solve, and get a frictionless normal correction when the correction brings them back. Carrying the contact
 forces into the free motion removes most passes but, measured, costs more in the solve than it saves; so
 does keeping a loaded segment's wall contact (seventh day), and so does a wider band for the passes'
-contacts (fourth and eighth days). The p99 is set by dense episodes of some trajectories (tenth day): 110
-to 190 contacts with a near-singular normal problem, where the sweeps, accelerated or not, run to their
-cap, from warm starts that the flickering contact set and the passes' bounce spoil (eleventh day).
-Passes without the bounce took most episodes away but need detached coils that can be pushed aside;
-that, then the sweep order along the coil, is the next step. What would meet it is a solver whose work does not grow with that conditioning: a Newton method on
-the whole nonsmooth problem (Alart-Curnier, or the Fischer-Burmeister function) with the sweeps as its
-fallback, or a regularised normal problem (a compliance floor that makes the problem well posed, a
-physical choice that changes the model); neither was started. The five-coil embolization needs detached coils that move."""
+contacts (fourth and eighth days). The p99 was set by dense episodes of some trajectories (tenth day): 110
+to 190 contacts with a near-singular normal problem, where the sweeps ran to their cap, from warm starts
+that the flickering contact set and the passes' bounce spoil (eleventh day). The focused rounds (twelfth
+day) took the capped solves out of all thirteen trajectories; what is left of the tail is steps of 140 to
+210 contacts with a solve of 100 to 130 sweeps, passes of 3 to 5 ms, detection and compliance of 1 to 2.5 ms
+each: no single stage. Next: passes without the bounce (they need detached coils that can be pushed
+aside), and a solver whose work does not grow with the conditioning (a Newton method on the whole
+nonsmooth problem with the sweeps as its fallback); neither was started. The five-coil embolization
+needs detached coils that move."""
 
 
 def main():
