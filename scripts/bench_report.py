@@ -625,7 +625,10 @@ Twelfth day (focused rounds in the sweeps: the default now; every trajectory cha
   against 180 us in the ninth session): the thirteen first-coil runs have p99 4.21 to 17.56 ms per run
   (4.38 to 28.11 on the eleventh day), pooled median 1.19 and p99 8.02 ms (1.11 and 15.8), no solve at
   500 sweeps (146). The shipped trajectory now has an episode near 95 mm (steps 9370 to 9663, 140
-  contacts, solves of 130 sweeps at 75 us a sweep): median 1.01, p99 12.34 ms (1.17 and 6.16). Four runs
+  contacts, solves of 130 sweeps at 75 us a sweep): median 1.01, p99 12.34 ms (1.17 and 6.16). Alone
+  and in turn, twice each, against `focus_rounds: 0` (the code before, bit for bit on this timeline):
+  median 1.08-1.12 against 1.13-1.20 ms, p99 12.7-13.1 against 5.6-5.8 ms, 22.1 against 18.3 s of
+  compute: on this one trajectory the focused code meets an episode the old one did not. Four runs
   are within 4.2 to 4.5 ms of p99, four above 9 ms. The five-coil embolization: last coil 226 steps/s
   (234), all five coils within 1.0 um at every step, 1 step taken again in sub-steps (66), 81.9 s of wall
   time (95.7). `BM_GaussSeidel` on one cold problem of 161 contacts: focused 11 sweeps in 1.02 ms, plain
