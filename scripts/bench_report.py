@@ -628,7 +628,11 @@ Twelfth day (focused rounds in the sweeps: the default now; every trajectory cha
   contacts, solves of 130 sweeps at 75 us a sweep): median 1.01, p99 12.34 ms (1.17 and 6.16). Alone
   and in turn, twice each, against `focus_rounds: 0` (the code before, bit for bit on this timeline):
   median 1.08-1.12 against 1.13-1.20 ms, p99 12.7-13.1 against 5.6-5.8 ms, 22.1 against 18.3 s of
-  compute: on this one trajectory the focused code meets an episode the old one did not. Four runs
+  compute: on this one trajectory the focused code meets an episode the old one did not. Its 134 solves
+  of 100 sweeps or more, stored and solved again from their warm starts: plain sweeps would stop at 500
+  in 107 of them (3.1 s in all), the default rounds converge in all (1.75 s); 16 rounds of 10 within
+  four times the sweep's changes, or 8 of 20, or 32 of 10 without a budget, 1.48-1.54 s (not measured
+  on whole runs, so not the default). Four runs
   are within 4.2 to 4.5 ms of p99, four above 9 ms. The five-coil embolization: last coil 226 steps/s
   (234), all five coils within 1.0 um at every step, 1 step taken again in sub-steps (66), 81.9 s of wall
   time (95.7). `BM_GaussSeidel` on one cold problem of 161 contacts: focused 11 sweeps in 1.02 ms, plain
