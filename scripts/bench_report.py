@@ -632,7 +632,14 @@ Twelfth day (focused rounds in the sweeps: the default now; every trajectory cha
   of 100 sweeps or more, stored and solved again from their warm starts: plain sweeps would stop at 500
   in 107 of them (3.1 s in all), the default rounds converge in all (1.75 s); 16 rounds of 10 within
   four times the sweep's changes, or 8 of 20, or 32 of 10 without a budget, 1.48-1.54 s (not measured
-  on whole runs, so not the default). Four runs
+  on whole runs, so not the default). Measured on whole runs afterwards, 16 rounds within four times the
+  sweep's changes (`"focus_rounds": 16, "focus_budget": 4`; the thirteen runs one after another beside
+  the embolization, as the default's 8.6 ms pooled p99 above): sweeps 1.07 M -> 0.59 M, pooled p99 5.6 ms,
+  p99 per run 4.6 to 9.9 ms, 12 of the 13 at or below 5.7 ms, the shipped run 5.4 ms. But the five-coil
+  embolization's last coil then had 346 solves at 500 sweeps (0) and ran at 106 steps/s beside them (176),
+  its second coil 38 steps taken again in sub-steps: longer rounds cost the dense pack what they save the
+  first coil. A budget that follows how the contacts' changes are spread, rather than a fixed multiple,
+  is the next thing to measure. Four runs
   are within 4.2 to 4.5 ms of p99, four above 9 ms. The five-coil embolization: last coil 226 steps/s
   (234), all five coils within 1.0 um at every step, 1 step taken again in sub-steps (66), 81.9 s of wall
   time (95.7). `BM_GaussSeidel` on one cold problem of 161 contacts: focused 11 sweeps in 1.02 ms, plain
