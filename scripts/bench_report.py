@@ -638,8 +638,10 @@ Twelfth day (focused rounds in the sweeps: the default now; every trajectory cha
   p99 per run 4.6 to 9.9 ms, 12 of the 13 at or below 5.7 ms, the shipped run 5.4 ms. But the five-coil
   embolization's last coil then had 346 solves at 500 sweeps (0) and ran at 106 steps/s beside them (176),
   its second coil 38 steps taken again in sub-steps: longer rounds cost the dense pack what they save the
-  first coil. A budget that follows how the contacts' changes are spread, rather than a fixed multiple,
-  is the next thing to measure. Four runs
+  first coil. A budget that shrinks with the share of contacts the sweep changed (16 rounds within
+  min(4, 8 x that share) times the sweep's changes) was worse on both: pooled p99 10.3 ms, and the
+  embolization's last coil 542 capped solves, 97 steps taken again in sub-steps, 59 steps/s beside the
+  runs, its fourth coil 3.7 um once. Four runs
   are within 4.2 to 4.5 ms of p99, four above 9 ms. The five-coil embolization: last coil 226 steps/s
   (234), all five coils within 1.0 um at every step, 1 step taken again in sub-steps (66), 81.9 s of wall
   time (95.7). `BM_GaussSeidel` on one cold problem of 161 contacts: focused 11 sweeps in 1.02 ms, plain
