@@ -336,7 +336,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
   const ContactSolverParams& params = model.contact.solver;
   // Each contact's squared change at its last relaxation, and the contacts
   // a sweep changed (the focused rounds' choice, as in the main solve).
-  auto last_change = d.contact_q.segment(m, m);
+  double* last_change = d.focus_change.data();
   auto relax = [&](int a) {
     const double waa = w(a, a) / compliance_scale;
     double delta = 0.0;
@@ -351,7 +351,6 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
     last_change[a] = delta * delta;
     return delta != 0.0;
   };
-  const bool focused = params.focus_rounds > 0 && params.focus_size > 0 && params.focus_repeats > 0;
   int* moved = d.focus_order.data();
   int* focus = d.focus_order.data() + m;
   double res = residual();
@@ -361,16 +360,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
     for (int a = 0; a < m; ++a) {
       if (relax(a)) moved[moved_count++] = a;
     }
-    const double budget = params.focus_budget * moved_count;  // relaxations the rounds may spend
-    double spent = 0.0;
-    for (int round = 0; focused && round < params.focus_rounds && spent < budget; ++round) {
-      const int k = MostChanged(last_change.data(), moved, moved_count, params.focus_size, focus);
-      if (k == 0) break;  // nothing moves
-      spent += static_cast<double>(k) * params.focus_repeats;
-      for (int repeat = 0; repeat < params.focus_repeats; ++repeat) {
-        for (int i = 0; i < k; ++i) relax(focus[i]);
-      }
-    }
+    FocusedRounds(params, last_change, moved, moved_count, focus, relax);
     ++sweeps;
     res = residual();
   }

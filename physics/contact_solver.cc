@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <vector>
 
 namespace coilsim::physics {
@@ -361,8 +360,6 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
     last_change[c] = delta2;
     return delta2;
   };
-  const bool focused = !params.accelerate && params.focus_rounds > 0 && params.focus_size > 0 &&
-                       params.focus_repeats > 0;
   while (stats.residual > params.tolerance && stats.iterations < params.max_iterations) {
     if (params.accelerate) u_before.head(3 * m) = u;
     double change2 = 0.0;
@@ -373,18 +370,11 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
       change2 += delta2;
       if (delta2 > 0.0) moved[moved_count++] = static_cast<int>(c);
     }
-    const double budget = params.focus_budget * moved_count;  // local solves the rounds may spend
-    double spent = 0.0;
-    for (int round = 0; focused && round < params.focus_rounds && spent < budget; ++round) {
-      const int k = MostChanged(last_change.data(), moved.data(), moved_count, params.focus_size, focus.data());
-      if (k == 0) break;  // nothing moves
-      spent += static_cast<double>(k) * params.focus_repeats;
-      for (int repeat = 0; repeat < params.focus_repeats; ++repeat) {
-        for (int i = 0; i < k; ++i) {
-          double no_hint = std::numeric_limits<double>::quiet_NaN();
-          relax(focus[i], &no_hint);
-        }
-      }
+    if (!params.accelerate) {
+      FocusedRounds(params, last_change.data(), moved.data(), moved_count, focus.data(), [&](int c) {
+        double no_hint = std::numeric_limits<double>::quiet_NaN();
+        relax(c, &no_hint);
+      });
     }
     ++stats.iterations;
     // The sweep's change of u, W times its change of r, before the

@@ -128,6 +128,27 @@ double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
 // `order` (which holds n ints) in increasing order of c; returns how many.
 int MostChanged(const double* change, const int* candidates, int n, int k, int* order);
 
+// The focused rounds after a sweep, as `params` sets them (nothing when
+// focus_rounds is 0): relax(c) solves contact c again, the others fixed, and
+// records its squared change in change[c]; moved[0, moved_count) are the
+// contacts the sweep changed; `order` holds moved_count ints. The main solve
+// and the projection passes share it.
+template <typename Relax>
+void FocusedRounds(const ContactSolverParams& params, const double* change, const int* moved, int moved_count,
+                   int* order, Relax relax) {
+  if (params.focus_rounds <= 0 || params.focus_size <= 0 || params.focus_repeats <= 0) return;
+  const double budget = params.focus_budget * moved_count;  // local solves the rounds may spend
+  double spent = 0.0;
+  for (int round = 0; round < params.focus_rounds && spent < budget; ++round) {
+    const int k = MostChanged(change, moved, moved_count, params.focus_size, order);
+    if (k == 0) return;  // nothing moves
+    spent += static_cast<double>(k) * params.focus_repeats;
+    for (int repeat = 0; repeat < params.focus_repeats; ++repeat) {
+      for (int i = 0; i < k; ++i) relax(order[i]);
+    }
+  }
+}
+
 // Projection onto the Coulomb cone {|x_T| <= mu x_n}.
 Eigen::Vector3d ProjectOntoCone(const Eigen::Vector3d& x, double mu);
 

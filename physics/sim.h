@@ -157,7 +157,11 @@ struct SimData {
   std::vector<Vec3> contact_point_m;   // m, each wall contact's point on the coil (the wall's blocks of W)
   std::vector<int> contact_column_slot;  // where contact c's block column of W is kept, -1: not formed
   std::vector<int> contact_match;        // contact c's index in previous_contacts (warm start), -1: none
-  std::vector<int> focus_order;          // the projection passes' focused rounds: contacts a sweep changed, then a round's (2 cap entries)
+  // The projection passes' focused rounds (FocusedRounds): each contact's
+  // last squared change (cap entries); the contacts a sweep changed, then a
+  // round's choice (2 cap entries).
+  std::vector<double> focus_change;
+  std::vector<int> focus_order;
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   // The loads the coil put on the wall this step (main solve and passes):
