@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
     }
   }
   if (file.empty()) return UsageError("no input file");
+  if (params.accelerate && params.focus_rounds > 0) return UsageError("--accelerate and --focus are exclusive");
 
   coilsim::fclib::FclibProblem problem;
   std::string error;

@@ -337,6 +337,8 @@ TEST(FclibCommand, ExitStatusesAndJson) {
   EXPECT_EQ(RunCommand("/nonexistent.hdf5", &out), 2) << out;
   EXPECT_NE(out.find("file not found"), std::string::npos) << out;
   EXPECT_EQ(RunCommand("x.hdf5 --tol abc", &out), 2) << out;
+  EXPECT_EQ(RunCommand("x.hdf5 --accelerate --focus", &out), 2) << out;
+  EXPECT_NE(out.find("exclusive"), std::string::npos) << out;
 
   const std::string path = std::string(COILSIM_FCLIB_DIR) + "/CubeH8.hdf5";
   if (!fs::exists(path)) GTEST_SKIP() << "FCLIB file absent: " << path;
