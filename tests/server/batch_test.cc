@@ -83,6 +83,22 @@ TEST(CaseFile, TheSolversAccelerationIsOffUnlessTheCaseTurnsItOn) {
   EXPECT_TRUE(c.model.contact.solver.accelerate);
 }
 
+// The focused rounds are on by default (ContactParams: 8 rounds) and a case
+// can set or turn them off.
+TEST(CaseFile, TheFocusedRoundsAreOnUnlessTheCaseTurnsThemOff) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
+  EXPECT_EQ(c.model.contact.solver.focus_rounds, 8);
+  const json off = FreeCase().patch(json::parse(
+      R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": 0, "focus_size": 20, "focus_repeats": 2, "focus_budget": 4}}])"));
+  ASSERT_TRUE(ParseCase(off, ".", &c, &error)) << error;
+  EXPECT_EQ(c.model.contact.solver.focus_rounds, 0);
+  EXPECT_EQ(c.model.contact.solver.focus_size, 20);
+  EXPECT_EQ(c.model.contact.solver.focus_repeats, 2);
+  EXPECT_DOUBLE_EQ(c.model.contact.solver.focus_budget, 4.0);
+}
+
 TEST(CaseFile, BadCasesSayWhatIsWrong) {
   struct Bad {
     const char* patch;
@@ -105,6 +121,9 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/contact", "value": {"jam_substeps": 2.5}}])", "jam_substeps"},
       {R"([{"op": "add", "path": "/contact", "value": {"projection_stall_passes": 0}}])", "stall"},
       {R"([{"op": "add", "path": "/contact", "value": {"accelerate": "yes"}}])", "accelerate"},
+      {R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": -1}}])", "focus_rounds"},
+      {R"([{"op": "add", "path": "/contact", "value": {"focus_size": 0}}])", "focus_size"},
+      {R"([{"op": "add", "path": "/contact", "value": {"focus_budget": -2}}])", "focus_budget"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
