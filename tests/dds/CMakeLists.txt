@@ -4,7 +4,7 @@
 
 add_library(coilsim_dds_test_support STATIC test_samples.cc child_process.cc)
 target_include_directories(coilsim_dds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coilsim_dds_test_support PUBLIC coilsim_idl PRIVATE coilsim_warnings)
+target_link_libraries(coilsim_dds_test_support PUBLIC coilsim_idl GTest::gtest PRIVATE coilsim_warnings)
 
 # The second process of the loopback test.
 add_executable(coilsim-dds-peer dds_peer_main.cc)

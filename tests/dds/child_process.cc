@@ -6,10 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -96,10 +99,41 @@ RunResult RunProgram(const std::vector<std::string>& argv, std::chrono::millisec
   return result;
 }
 
+namespace {
+
+// This process's scratch directory, made on first use and removed with its
+// files when the process ends, unless a test failed (the servers' logs are
+// then the evidence) or COILSIM_KEEP_SCRATCH is set.
+class ScratchDirectory {
+ public:
+  ScratchDirectory() {
+    const char* tmp = std::getenv("TMPDIR");
+    const std::filesystem::path root = (tmp != nullptr && tmp[0] != '\0') ? tmp : "/tmp";
+    path_ = root / ("coilsim-test-" + std::to_string(getpid()));
+    std::error_code error;
+    std::filesystem::create_directories(path_, error);
+  }
+  ~ScratchDirectory() {
+    const char* keep = std::getenv("COILSIM_KEEP_SCRATCH");
+    const bool failed = ::testing::UnitTest::GetInstance()->Failed();
+    if (failed || (keep != nullptr && keep[0] != '\0')) {
+      std::fprintf(stderr, "scratch files kept in %s\n", path_.c_str());
+      return;
+    }
+    std::error_code error;
+    std::filesystem::remove_all(path_, error);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace
+
 std::string ScratchPath(const std::string& tag) {
-  const char* tmp = std::getenv("TMPDIR");
-  const std::string dir = (tmp != nullptr && tmp[0] != '\0') ? tmp : "/tmp";
-  return dir + "/coilsim-test-" + std::to_string(getpid()) + "-" + tag;
+  static const ScratchDirectory directory;
+  return (directory.path() / tag).string();
 }
 
 std::string ReadFile(const std::string& path) {

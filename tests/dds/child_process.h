@@ -46,7 +46,9 @@ struct RunResult {
 // Runs a program to completion (at most `timeout`), capturing its output.
 RunResult RunProgram(const std::vector<std::string>& argv, std::chrono::milliseconds timeout);
 
-// A path for a scratch file, unique to this process and `tag`.
+// A path for a scratch file, unique to this process and `tag`: in a
+// directory of this process's own (TMPDIR or /tmp, coilsim-test-<pid>),
+// removed at exit unless a test failed or COILSIM_KEEP_SCRATCH is set.
 std::string ScratchPath(const std::string& tag);
 std::string ReadFile(const std::string& path);
 
