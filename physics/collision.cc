@@ -367,13 +367,10 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   d.pairs.clear();
   d.broadphase.OverlappingPairs(&d.pairs);
   for (const auto& [i, j] : d.pairs) {
-    const bool i_active = i < n_active;
-    const bool j_active = j < n_active;
-    if (!i_active && !j_active) continue;  // two detached segments
-    if (i_active && j_active && std::abs(i - j) < 2) continue;  // neighbours share a node
+    // i < j: i is the active coil's (no pair of two detached segments is formed).
+    if (j < n_active && j - i < 2) continue;  // neighbours share a node
     Contact c;
-    int k = i, other = j;
-    if (!i_active) std::swap(k, other);
+    const int k = i, other = j;
     Vec3 op, oq, op0, oq0;
     int other_coil = -1, other_element = other;
     if (other < n_active) {

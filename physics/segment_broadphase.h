@@ -1,8 +1,10 @@
 #pragma once
-// The coil-coil broad phase: an FCL dynamic AABB tree over the capsules'
-// exact boxes (the active coil's segments, then the detached coils' as fixed
-// obstacles), updated each detection; physics/collision.h takes the
-// overlapping pairs to the exact segment-segment test.
+// The coil-coil broad phase: FCL dynamic AABB trees over the capsules' exact
+// boxes, one of the active coil's segments (updated each detection) and one
+// of the detached coils' (fixed obstacles); physics/collision.h takes the
+// overlapping pairs to the exact segment-segment test. Pairs of two
+// obstacle segments are never formed (the two trees are collided, not the
+// obstacles with themselves).
 #include <memory>
 #include <utility>
 #include <vector>
@@ -19,15 +21,20 @@ class SegmentBroadphase {
   SegmentBroadphase(SegmentBroadphase&&) noexcept;
   SegmentBroadphase& operator=(SegmentBroadphase&&) noexcept;
 
-  // Sizes the tree for `count` segments (outside the step).
-  void Resize(int count);
+  // Sizes the trees for `active_count` segments of the active coil (ids 0 ..
+  // active_count - 1) and `obstacle_count` of detached coils (the ids after
+  // them), hidden until Set; the first OverlappingPairs builds the trees
+  // (and allocates; no later call does).
+  void Resize(int active_count, int obstacle_count);
   // Places segment `id` as a capsule (p, q, radius), as its box (the ends'
-  // box grown by the radius); `active` = false hides it.
-  // Showing a hidden segment registers it with the tree, which allocates
-  // (FCL's node and table entry): a step where a segment leaves the
-  // catheter does (tests/physics/step_allocation_test.cc).
-  void Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool active);
-  // All pairs of active segments whose bounding boxes overlap, appended to `pairs`.
+  // box grown by the radius); `shown` = false hides it from the pairs. A
+  // hidden segment stays in its tree, where it is (a segment in the
+  // catheter), so that showing it (the segment leaving the catheter)
+  // allocates nothing (tests/physics/step_allocation_test.cc).
+  void Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool shown);
+  // All pairs (i < j) of shown segments whose boxes overlap, but pairs of
+  // two obstacle segments, appended to `pairs` in increasing order: the
+  // order does not depend on the trees' structure.
   void OverlappingPairs(std::vector<std::pair<int, int>>* pairs);
 
  private:

@@ -100,7 +100,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
     for (int k = 0; k + 1 < static_cast<int>(d.coils[c].pose.x_m.size()); ++k) d.obstacle_segments.emplace_back(c, k);
   }
   const int segments = cm.element_count;
-  d.broadphase.Resize(segments + static_cast<int>(d.obstacle_segments.size()));
+  d.broadphase.Resize(segments, static_cast<int>(d.obstacle_segments.size()));
   // Room for 64 overlapping boxes a segment, so that the broad phase's list
   // does not grow in a step (past that it still works, and allocates).
   d.pairs.reserve(64 * (static_cast<size_t>(segments) + d.obstacle_segments.size()) + 64);

@@ -1,8 +1,10 @@
 // The coil-coil broad phase (physics/segment_broadphase.h) against brute
 // force: the pairs it reports are exactly those whose capsule boxes overlap,
 // after the tree is built, after every segment moved (the tree's update) and
-// after segments were hidden and shown again; and every pair of capsules that
-// truly touch (axis distance below the sum of radii, geometry.h) is among them.
+// after segments were hidden and shown again, with no pair of two obstacle
+// segments (detached coils') and in increasing order; and every pair of
+// capsules that truly touch (axis distance below the sum of radii,
+// geometry.h) is among them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,11 +25,15 @@ struct Capsule {
   bool active;
 };
 
+// Segments from this index on are obstacles.
+constexpr int kActiveCount = 160;
+
 std::set<std::pair<int, int>> BruteBoxPairs(const std::vector<Capsule>& c) {
   std::set<std::pair<int, int>> out;
   for (int i = 0; i < static_cast<int>(c.size()); ++i) {
     for (int j = i + 1; j < static_cast<int>(c.size()); ++j) {
       if (!c[i].active || !c[j].active) continue;
+      if (i >= kActiveCount && j >= kActiveCount) continue;  // two obstacle segments
       const Vec3 lo_i = c[i].p.cwiseMin(c[i].q).array() - c[i].radius_m;
       const Vec3 hi_i = c[i].p.cwiseMax(c[i].q).array() + c[i].radius_m;
       const Vec3 lo_j = c[j].p.cwiseMin(c[j].q).array() - c[j].radius_m;
@@ -44,6 +50,7 @@ std::set<std::pair<int, int>> Reported(SegmentBroadphase* b, const std::vector<C
   b->OverlappingPairs(&pairs);
   std::set<std::pair<int, int>> out(pairs.begin(), pairs.end());
   EXPECT_EQ(out.size(), pairs.size()) << "a pair was reported twice";
+  EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end())) << "the pairs are not in increasing order";
   for (const auto& [i, j] : pairs) EXPECT_LT(i, j);
   return out;
 }
@@ -67,7 +74,7 @@ TEST(SegmentBroadphase, PairsAreTheOverlappingCapsuleBoxes) {
     x = y;
   }
   SegmentBroadphase b;
-  b.Resize(n);
+  b.Resize(kActiveCount, n - kActiveCount);
   size_t touching = 0;
   for (int round = 0; round < 4; ++round) {
     const std::set<std::pair<int, int>> got = Reported(&b, c);
@@ -76,7 +83,7 @@ TEST(SegmentBroadphase, PairsAreTheOverlappingCapsuleBoxes) {
     EXPECT_GT(want.size(), 300u);  // the test is dense enough to mean something
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
-        if (!c[i].active || !c[j].active) continue;
+        if (!c[i].active || !c[j].active || i >= kActiveCount) continue;
         if (ClosestSegmentSegment(c[i].p, c[i].q, c[j].p, c[j].q).distance < c[i].radius_m + c[j].radius_m) {
           ++touching;
           EXPECT_TRUE(got.count({i, j})) << "capsules " << i << " and " << j << " touch; the pair was missed";

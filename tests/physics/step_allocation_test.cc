@@ -63,17 +63,15 @@ namespace {
 using test_walls::BumpySphere;
 using test_walls::CoilInWall;
 
-// Once warmed up, a contact step allocates nothing, but in a step where a
-// segment leaves the catheter: FCL's tree of the coil-coil broad phase
-// allocates when it registers the segment (keeping every segment registered
-// would avoid it, but changes the order of the pairs and so the
-// trajectories: left for a change that measures them again). Every other
-// buffer of the step is sized when the coil is loaded or on first use.
-// Counted step by step over 400 steps of a deployment into a bumpy sphere,
-// with wall and coil-coil contacts and projection passes, after 400 steps
-// of warm-up.
+// Once warmed up, a contact step allocates nothing, also where a segment
+// leaves the catheter (the broad phase keeps every segment registered, the
+// hidden ones parked far away). Every buffer of the step is sized when the
+// coil is loaded or on first use. Counted step by step over 400 steps of a
+// deployment into a bumpy sphere, with wall and coil-coil contacts and
+// projection passes, after 400 steps of warm-up.
 struct Tally {
-  long elsewhere = 0;  // allocations in steps where no segment left the catheter
+  long at_release = 0;  // allocations in steps where a segment left the catheter
+  long elsewhere = 0;   // in the other steps
   int release_steps = 0, contact_steps = 0, pass_steps = 0, substepped_steps = 0, jammed_steps = 0;
 };
 
@@ -103,7 +101,7 @@ Tally CountAllocations(const SimModel& model) {
     counting = false;
     const bool released = free_segments() > before;
     t.release_steps += released;
-    if (!released) t.elsewhere += allocations.load();
+    (released ? t.at_release : t.elsewhere) += allocations.load();
     t.contact_steps += data.contact_stats.count > 0;
     t.pass_steps += data.contact_stats.projection_passes > 0;
     t.substepped_steps += data.stats.substeps > 0;
@@ -116,11 +114,12 @@ SimModel BumpyDeployment() {
   return CoilInWall(RestShapeKind::kThreeD, 30e-3, 60, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
 }
 
-TEST(Step, NoAllocationOnceWarmedUpButWhereASegmentLeavesTheCatheter) {
+TEST(Step, NoAllocationOnceWarmedUp) {
   const SimModel model = BumpyDeployment();
   ASSERT_TRUE(model.wall);
   const Tally t = CountAllocations(model);
   EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_EQ(t.at_release, 0);
   EXPECT_GT(t.release_steps, 10);
   EXPECT_GT(t.contact_steps, 300);
   EXPECT_GT(t.pass_steps, 10);
@@ -133,6 +132,7 @@ TEST(Step, NoAllocationWithWFormedByParts) {
   model.contact.compliance_form = ComplianceForm::kByParts;
   const Tally t = CountAllocations(model);
   EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_EQ(t.at_release, 0);
   EXPECT_GT(t.contact_steps, 300);
 }
 
@@ -144,6 +144,7 @@ TEST(Step, NoAllocationInStepsTakenAgainInSubsteps) {
   model.contact.jam_overlap_m = 0.3e-6;
   const Tally t = CountAllocations(model);
   EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_EQ(t.at_release, 0);
   EXPECT_GT(t.substepped_steps, 10);
   EXPECT_GT(t.jammed_steps, 0);
 }
