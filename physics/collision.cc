@@ -367,8 +367,8 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   d.pairs.clear();
   d.broadphase.OverlappingPairs(&d.pairs);
   for (const auto& [i, j] : d.pairs) {
-    // i < j: i is the active coil's (no pair of two detached segments is formed).
-    if (j < n_active && j - i < 2) continue;  // neighbours share a node
+    // i < j: i is the active coil's, j not its neighbour (SegmentBroadphase
+    // forms no pair of two detached segments or of neighbours).
     Contact c;
     const int k = i, other = j;
     Vec3 op, oq, op0, oq0;

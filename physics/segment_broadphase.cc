@@ -31,6 +31,9 @@ struct SegmentBroadphase::Impl {
   std::shared_ptr<fcl::Sphered> shape;  // a placeholder: the boxes are set directly
   std::vector<std::unique_ptr<BoxObject>> objects;
   std::vector<uint8_t> shown;
+  // The pairs' counting sort: a count per segment and a copy of the pairs.
+  std::vector<int> count;
+  std::vector<std::pair<int, int>> sorted;
   int active_count = 0;
   bool built = false;            // the trees hold their objects
   bool obstacles_moved = false;  // an obstacle's box changed since the obstacle tree's last update
@@ -43,6 +46,18 @@ SegmentBroadphase::~SegmentBroadphase() = default;
 SegmentBroadphase::SegmentBroadphase(SegmentBroadphase&&) noexcept = default;
 SegmentBroadphase& SegmentBroadphase::operator=(SegmentBroadphase&&) noexcept = default;
 
+namespace {
+
+// A hidden segment's box: a point of its own, 1 km away and 1 cm from every
+// other hidden segment's, so that it overlaps nothing and the hidden
+// segments keep to a subtree of their own.
+void Park(BoxObject* object, int id) {
+  const Vec3 far(1e3 + 1e-2 * id, 1e3, 1e3);  // m
+  object->SetBox(far, far);
+}
+
+}  // namespace
+
 void SegmentBroadphase::Resize(int active_count, int obstacle_count) {
   impl_ = std::make_unique<Impl>();
   Impl& s = *impl_;
@@ -51,31 +66,46 @@ void SegmentBroadphase::Resize(int active_count, int obstacle_count) {
   const int count = active_count + obstacle_count;
   s.objects.resize(count);
   s.shown.assign(count, 0);
+  s.count.assign(count + 1, 0);
+  s.sorted.reserve(64 * static_cast<size_t>(count) + 64);  // as the caller's list (sim.cc)
   for (int i = 0; i < count; ++i) {
     s.objects[i] = std::make_unique<BoxObject>(s.shape);
     s.objects[i]->setUserData(reinterpret_cast<void*>(static_cast<intptr_t>(i)));
+    Park(s.objects[i].get(), i);
   }
 }
 
 void SegmentBroadphase::Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool shown) {
   Impl& s = *impl_;
-  s.objects[id]->SetBox(p.cwiseMin(q).array() - radius_m, p.cwiseMax(q).array() + radius_m);
+  BoxObject* object = s.objects[id].get();
+  if (shown) {
+    object->SetBox(p.cwiseMin(q).array() - radius_m, p.cwiseMax(q).array() + radius_m);
+  } else {
+    Park(object, id);
+  }
+  const bool was_shown = s.shown[id] != 0;
   s.shown[id] = shown ? 1 : 0;
   if (id >= s.active_count) s.obstacles_moved = true;
+  // A segment shown or hidden moves far: its leaf is taken out and put back
+  // where its new box fits best (FCL reuses the freed node: no allocation),
+  // as registering it there would (the whole update() only refits).
+  if (s.built && was_shown != shown) (id < s.active_count ? s.active : s.obstacles).update(object);
 }
 
 namespace {
 
 struct Collected {
   std::vector<std::pair<int, int>>* pairs;
-  const uint8_t* shown;
+  int active_count;
 };
 
 bool CollectPair(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
   const auto* out = static_cast<const Collected*>(data);
-  const int i = static_cast<int>(reinterpret_cast<intptr_t>(a->getUserData()));
-  const int j = static_cast<int>(reinterpret_cast<intptr_t>(b->getUserData()));
-  if (out->shown[i] && out->shown[j]) out->pairs->emplace_back(std::min(i, j), std::max(i, j));
+  const int x = static_cast<int>(reinterpret_cast<intptr_t>(a->getUserData()));
+  const int y = static_cast<int>(reinterpret_cast<intptr_t>(b->getUserData()));
+  const int i = std::min(x, y), j = std::max(x, y);
+  if (j < out->active_count && j - i < 2) return false;  // neighbours along the active coil share a node
+  out->pairs->emplace_back(i, j);
   return false;  // keep going
 }
 
@@ -98,7 +128,7 @@ void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs
     s.obstacles_moved = false;
   }
   const size_t first = pairs->size();
-  Collected out{pairs, s.shown.data()};
+  Collected out{pairs, s.active_count};
   // update() takes every object's box into its node, refits and balances.
   s.active.update();
   s.active.collide(&out, CollectPair);
@@ -109,7 +139,22 @@ void SegmentBroadphase::OverlappingPairs(std::vector<std::pair<int, int>>* pairs
     }
     s.active.collide(&s.obstacles, &out, CollectPair);
   }
-  std::sort(pairs->begin() + static_cast<std::ptrdiff_t>(first), pairs->end());
+  // In increasing order, whatever the trees' shape: the contacts, and so the
+  // sweeps, follow the coil. Two stable counting passes, by j then by i
+  // (O(pairs + segments); a comparison sort cost a few per cent of a step).
+  const size_t n = pairs->size() - first;
+  if (n > 1) {
+    s.sorted.resize(n);  // within its capacity unless the caller's list grew past it too
+    std::pair<int, int>* in = pairs->data() + first;
+    auto pass = [&](const std::pair<int, int>* from, std::pair<int, int>* to, bool by_first) {
+      std::fill(s.count.begin(), s.count.end(), 0);
+      for (size_t k = 0; k < n; ++k) ++s.count[(by_first ? from[k].first : from[k].second) + 1];
+      for (size_t k = 1; k < s.count.size(); ++k) s.count[k] += s.count[k - 1];
+      for (size_t k = 0; k < n; ++k) to[s.count[by_first ? from[k].first : from[k].second]++] = from[k];
+    };
+    pass(in, s.sorted.data(), false);
+    pass(s.sorted.data(), in, true);
+  }
 }
 
 }  // namespace coilsim::physics

@@ -27,14 +27,15 @@ class SegmentBroadphase {
   // (and allocates; no later call does).
   void Resize(int active_count, int obstacle_count);
   // Places segment `id` as a capsule (p, q, radius), as its box (the ends'
-  // box grown by the radius); `shown` = false hides it from the pairs. A
-  // hidden segment stays in its tree, where it is (a segment in the
-  // catheter), so that showing it (the segment leaving the catheter)
-  // allocates nothing (tests/physics/step_allocation_test.cc).
+  // box grown by the radius); `shown` = false hides it. A hidden segment
+  // stays in its tree, its box parked far away, so that showing it (a
+  // segment leaving the catheter) allocates nothing
+  // (tests/physics/step_allocation_test.cc).
   void Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool shown);
   // All pairs (i < j) of shown segments whose boxes overlap, but pairs of
-  // two obstacle segments, appended to `pairs` in increasing order: the
-  // order does not depend on the trees' structure.
+  // two obstacle segments and of neighbouring active segments (j = i + 1:
+  // they share a node), appended to `pairs` in increasing order (the order
+  // does not depend on the trees' shape).
   void OverlappingPairs(std::vector<std::pair<int, int>>* pairs);
 
  private:

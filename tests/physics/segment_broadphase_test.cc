@@ -2,9 +2,9 @@
 // force: the pairs it reports are exactly those whose capsule boxes overlap,
 // after the tree is built, after every segment moved (the tree's update) and
 // after segments were hidden and shown again, with no pair of two obstacle
-// segments (detached coils') and in increasing order; and every pair of
-// capsules that truly touch (axis distance below the sum of radii,
-// geometry.h) is among them.
+// segments (detached coils') or of neighbours, in increasing order; and
+// every pair of non-neighbouring capsules that truly touch (axis distance
+// below the sum of radii, geometry.h) is among them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,6 +34,7 @@ std::set<std::pair<int, int>> BruteBoxPairs(const std::vector<Capsule>& c) {
     for (int j = i + 1; j < static_cast<int>(c.size()); ++j) {
       if (!c[i].active || !c[j].active) continue;
       if (i >= kActiveCount && j >= kActiveCount) continue;  // two obstacle segments
+      if (j < kActiveCount && j == i + 1) continue;           // neighbours share a node
       const Vec3 lo_i = c[i].p.cwiseMin(c[i].q).array() - c[i].radius_m;
       const Vec3 hi_i = c[i].p.cwiseMax(c[i].q).array() + c[i].radius_m;
       const Vec3 lo_j = c[j].p.cwiseMin(c[j].q).array() - c[j].radius_m;
@@ -83,7 +84,7 @@ TEST(SegmentBroadphase, PairsAreTheOverlappingCapsuleBoxes) {
     EXPECT_GT(want.size(), 300u);  // the test is dense enough to mean something
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
-        if (!c[i].active || !c[j].active || i >= kActiveCount) continue;
+        if (!c[i].active || !c[j].active || i >= kActiveCount || j == i + 1) continue;
         if (ClosestSegmentSegment(c[i].p, c[i].q, c[j].p, c[j].q).distance < c[i].radius_m + c[j].radius_m) {
           ++touching;
           EXPECT_TRUE(got.count({i, j})) << "capsules " << i << " and " << j << " touch; the pair was missed";
