@@ -440,8 +440,8 @@ void ContactResponse(const SimModel& model, SimData* data) {
     r.segment<3>(3 * a) = ProjectOntoCone(r.segment<3>(3 * a), mu[a]);
   }
   const double compliance_s = clock.Lap();
-  const ContactSolverStats solve = by_parts ? SolveContacts(*columns, q, mu, model.contact.solver, r, u)
-                                            : SolveContacts(w, q, mu, model.contact.solver, r, u);
+  const ContactSolverStats solve = by_parts ? SolveContacts(*columns, q, mu, model.contact.solver, r, u, &d.solver)
+                                            : SolveContacts(w, q, mu, model.contact.solver, r, u, &d.solver);
   stats.w_columns = by_parts ? columns->columns_formed() : m;
   const double solve_s = clock.Lap();
   stats.iterations = solve.iterations;

@@ -290,38 +290,47 @@ void ComplianceColumns::Displacements(const Eigen::Ref<const Eigen::VectorXd>& q
 
 ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
-                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u) {
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
+                                 ContactSolverWorkspace* workspace) {
   DenseColumns columns(w);
-  return SolveContacts(columns, q, mu, params, r, u);
+  return SolveContacts(columns, q, mu, params, r, u, workspace);
+}
+
+void ContactSolverWorkspace::Reserve(int contacts) {
+  const size_t n = static_cast<size_t>(std::max(contacts, 0));
+  diagonal.resize(n);
+  factors.resize(n);
+  slip_angle.resize(n);
+  last_change.resize(n);
+  moved.resize(n);
+  focus.resize(n);
+  direction.resize(3 * static_cast<Eigen::Index>(n));
+  w_direction.resize(3 * static_cast<Eigen::Index>(n));
+  change.resize(3 * static_cast<Eigen::Index>(n));
+  u_before.resize(3 * static_cast<Eigen::Index>(n));
+  capacity = static_cast<int>(n);
 }
 
 ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
-                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u) {
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
+                                 ContactSolverWorkspace* workspace) {
   const Eigen::Index m = mu.size();
   if (!r.allFinite()) r.setZero();
   ContactSolverStats stats;
-  // The diagonal blocks and their factors, once per solve (the sweeps reuse
-  // them); sized on first use for more contacts than a case holds
-  // (max_contacts is 600 to 800), so that later solves do not allocate.
-  thread_local std::vector<M3> diagonal;
-  thread_local std::vector<Eigen::PartialPivLU<M3>> factors;
-  // Each contact's slip angle in the last sweep (NaN: it did not slide),
-  // where the next accelerated sweep's local solve starts looking for it.
-  thread_local std::vector<double> slip_angle;
-  // For the focused rounds (plain sweeps with focus_rounds): each contact's
-  // squared change of force at its last local solve, the contacts the last
-  // sweep changed, and a round's choice among them.
-  thread_local std::vector<double> last_change;
-  thread_local std::vector<int> moved, focus;
-  if (factors.size() < static_cast<size_t>(m)) {
-    factors.resize(std::max<size_t>(m, 1024));
-    diagonal.resize(factors.size());
-    slip_angle.resize(factors.size());
-    last_change.resize(factors.size());
-    moved.resize(factors.size());
-    focus.resize(factors.size());
-  }
+  // The scratch: the caller's, or else the calling thread's own, sized on
+  // first use for more contacts than a case holds (max_contacts is 600 to
+  // 800), so that later solves do not allocate. The diagonal blocks and
+  // their factors are formed once per solve (the sweeps reuse them).
+  thread_local ContactSolverWorkspace own;
+  ContactSolverWorkspace& ws = workspace != nullptr ? *workspace : own;
+  if (ws.capacity < m) ws.Reserve(static_cast<int>(std::max<Eigen::Index>(m, 1024)));
+  std::vector<M3>& diagonal = ws.diagonal;
+  std::vector<Eigen::PartialPivLU<M3>>& factors = ws.factors;
+  std::vector<double>& slip_angle = ws.slip_angle;
+  std::vector<double>& last_change = ws.last_change;
+  std::vector<int>& moved = ws.moved;
+  std::vector<int>& focus = ws.focus;
   for (Eigen::Index c = 0; c < m; ++c) {
     diagonal[c] = w.Diagonal(static_cast<int>(c));
     factors[c].compute(diagonal[c]);
@@ -334,14 +343,10 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
   stats.residual = ResidualOrAbove(mu, r, u, scale, params.tolerance);
   // The acceleration's direction p (forces) and W p (displacements), the
   // sweep's change of the forces and u before the sweep.
-  thread_local Eigen::VectorXd direction, w_direction, change, u_before;
-  if (params.accelerate && direction.size() < 3 * m) {
-    const Eigen::Index size = 3 * std::max<Eigen::Index>(m, 1024);
-    direction.resize(size);
-    w_direction.resize(size);
-    change.resize(size);
-    u_before.resize(size);
-  }
+  Eigen::VectorXd& direction = ws.direction;
+  Eigen::VectorXd& w_direction = ws.w_direction;
+  Eigen::VectorXd& change = ws.change;
+  Eigen::VectorXd& u_before = ws.u_before;
   double previous_change2 = -1.0;  // |change|^2 of the last sweep; < 0: none yet
   // One local solve of contact c, the others fixed; returns |change|^2.
   auto relax = [&](Eigen::Index c, double* slip_hint) {

@@ -19,6 +19,8 @@
 // residual ||r - P_K(r - (u + mu |u_T| e_n))|| / (1 + ||q||) (De Saxce's
 // modified velocity), the stopping test the FCLIB report recommends.
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <vector>
 
 namespace coilsim::physics {
 
@@ -79,16 +81,35 @@ struct ContactSolverStats {
   int open = 0;             // 1, contacts with r = 0
 };
 
+// The scratch of a solve (the diagonal blocks and their factors, the slip
+// angles, the focused rounds' lists, the acceleration's vectors), kept from
+// one solve to the next; its contents are the solver's. A solve of at most
+// `capacity` contacts allocates nothing; a larger one grows it.
+struct ContactSolverWorkspace {
+  // Room for `contacts` contacts (allocates).
+  void Reserve(int contacts);
+
+  int capacity = 0;                                         // contacts
+  std::vector<Eigen::Matrix3d> diagonal;                    // W_cc
+  std::vector<Eigen::PartialPivLU<Eigen::Matrix3d>> factors;  // of W_cc
+  std::vector<double> slip_angle;   // each contact's slip angle in the last sweep (NaN: none)
+  std::vector<double> last_change;  // squared change of force at the contact's last local solve
+  std::vector<int> moved, focus;    // the contacts the last sweep changed; a focused round's choice
+  Eigen::VectorXd direction, w_direction, change, u_before;  // 3 per contact (the acceleration)
+};
+
 // Solves the problem; `r` is the warm start on entry and the answer on exit
 // (resized and zeroed when its size is wrong); `u` receives W r + q.
 ContactSolverStats SolveContacts(const LocalContactProblem& problem, const ContactSolverParams& params,
                                  Eigen::VectorXd* r, Eigen::VectorXd* u);
 
-// The same on views (blocks of preallocated storage: no allocation). w is
-// 3m x 3m, q, r, u are 3m, mu is m; r holds the warm start.
+// The same on views (blocks of preallocated storage: no allocation within
+// the workspace's capacity). w is 3m x 3m, q, r, u are 3m, mu is m; r holds
+// the warm start. Without a workspace, one of the calling thread's own.
 ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
-                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u);
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
+                                 ContactSolverWorkspace* workspace = nullptr);
 
 // W given by its diagonal blocks and its block columns, which the solver
 // asks for only where a contact's force is not zero (to form W r) or changes
@@ -115,7 +136,8 @@ class ComplianceColumns {
 // the dense W, in the same order.
 ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
-                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u);
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
+                                 ContactSolverWorkspace* workspace = nullptr);
 
 // The natural-map residual of (r, u) for the problem, as defined above.
 double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::VectorXd& r, const Eigen::VectorXd& u);

@@ -1,6 +1,7 @@
 #include "physics/segment_broadphase.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -49,8 +50,8 @@ SegmentBroadphase& SegmentBroadphase::operator=(SegmentBroadphase&&) noexcept = 
 namespace {
 
 // A hidden segment's box: a point of its own, 1 km away and 1 cm from every
-// other hidden segment's, so that it overlaps nothing and the hidden
-// segments keep to a subtree of their own.
+// other hidden segment's, so that it overlaps no box of a coil nor another
+// hidden segment's.
 void Park(BoxObject* object, int id) {
   const Vec3 far(1e3 + 1e-2 * id, 1e3, 1e3);  // m
   object->SetBox(far, far);
@@ -78,6 +79,9 @@ void SegmentBroadphase::Resize(int active_count, int obstacle_count) {
 void SegmentBroadphase::Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool shown) {
   Impl& s = *impl_;
   BoxObject* object = s.objects[id].get();
+  // A box with a NaN would overlap every box (FCL's test is on > and <):
+  // a segment whose ends are not finite is hidden.
+  shown = shown && p.allFinite() && q.allFinite() && std::isfinite(radius_m);
   if (shown) {
     object->SetBox(p.cwiseMin(q).array() - radius_m, p.cwiseMax(q).array() + radius_m);
   } else {
@@ -88,7 +92,8 @@ void SegmentBroadphase::Set(int id, const Vec3& p, const Vec3& q, double radius_
   if (id >= s.active_count) s.obstacles_moved = true;
   // A segment shown or hidden moves far: its leaf is taken out and put back
   // where its new box fits best (FCL reuses the freed node: no allocation),
-  // as registering it there would (the whole update() only refits).
+  // as registering it there would (the whole update() refits the tree and
+  // moves only a few leaves to balance it).
   if (s.built && was_shown != shown) (id < s.active_count ? s.active : s.obstacles).update(object);
 }
 

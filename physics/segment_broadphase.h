@@ -24,12 +24,15 @@ class SegmentBroadphase {
   // Sizes the trees for `active_count` segments of the active coil (ids 0 ..
   // active_count - 1) and `obstacle_count` of detached coils (the ids after
   // them), hidden until Set; the first OverlappingPairs builds the trees
-  // (and allocates; no later call does).
+  // (and allocates). Later calls allocate nothing, unless FCL rebalances a
+  // tree top-down (when its height exceeds log2(leaves) + 10; its
+  // incremental balancing at each update has kept it below in the runs
+  // measured) or the pairs outgrow the reserve.
   void Resize(int active_count, int obstacle_count);
   // Places segment `id` as a capsule (p, q, radius), as its box (the ends'
-  // box grown by the radius); `shown` = false hides it. A hidden segment
-  // stays in its tree, its box parked far away, so that showing it (a
-  // segment leaving the catheter) allocates nothing
+  // box grown by the radius); `shown` = false (or ends that are not finite)
+  // hides it. A hidden segment stays in its tree, its box parked far away,
+  // so that showing it (a segment leaving the catheter) allocates nothing
   // (tests/physics/step_allocation_test.cc).
   void Set(int id, const Vec3& p, const Vec3& q, double radius_m, bool shown);
   // All pairs (i < j) of shown segments whose boxes overlap, but pairs of

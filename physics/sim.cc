@@ -119,6 +119,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.contact_match.assign(cap, -1);
   d.focus_change.assign(cap, 0.0);
   d.focus_order.assign(2 * static_cast<size_t>(cap), 0);
+  d.solver.Reserve(cap);
   d.contact_w.setZero(3 * cap, 3 * cap);
   d.contact_q.setZero(3 * cap);
   d.contact_r.setZero(3 * cap);

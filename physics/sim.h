@@ -19,6 +19,7 @@
 #include "physics/collision.h"
 #include "physics/contact.h"
 #include "physics/contact_compliance.h"
+#include "physics/contact_solver.h"
 #include "physics/wall.h"
 
 namespace coilsim::physics {
@@ -162,6 +163,7 @@ struct SimData {
   // round's choice (2 cap entries).
   std::vector<double> focus_change;
   std::vector<int> focus_order;
+  ContactSolverWorkspace solver;       // the main solve's scratch (cap contacts)
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   // The loads the coil put on the wall this step (main solve and passes):

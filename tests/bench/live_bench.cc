@@ -133,13 +133,17 @@ int Main(int argc, char** argv) {
   test::ChildProcess server({COILSIM_SERVER_PATH, "--case", case_path, "--domain", std::to_string(domain),
                              "--session", session, "--no-session-log"},
                             "", test::ScratchPath("live-bench.err"));
-  if (!server.started()) return 3;
+  if (!server.started()) {
+    test::KeepScratch();
+    return 3;
+  }
   nlohmann::json out;
   out["case"] = case_path;
   {
     MetricsWatch metrics(domain, session);
     if (!metrics.Wait()) {
       std::fprintf(stderr, "no server\n");
+      test::KeepScratch();
       return 3;
     }
     std::this_thread::sleep_for(milliseconds(1000));

@@ -103,7 +103,8 @@ namespace {
 
 // This process's scratch directory, made on first use and removed with its
 // files when the process ends, unless a test failed (the servers' logs are
-// then the evidence) or COILSIM_KEEP_SCRATCH is set.
+// then the evidence), KeepScratch was called or COILSIM_KEEP_SCRATCH is set
+// (and not 0).
 class ScratchDirectory {
  public:
   ScratchDirectory() {
@@ -115,8 +116,9 @@ class ScratchDirectory {
   }
   ~ScratchDirectory() {
     const char* keep = std::getenv("COILSIM_KEEP_SCRATCH");
+    const bool asked = keep != nullptr && keep[0] != '\0' && std::string(keep) != "0";
     const bool failed = ::testing::UnitTest::GetInstance()->Failed();
-    if (failed || (keep != nullptr && keep[0] != '\0')) {
+    if (failed || asked || kept) {
       std::fprintf(stderr, "scratch files kept in %s\n", path_.c_str());
       return;
     }
@@ -124,17 +126,22 @@ class ScratchDirectory {
     std::filesystem::remove_all(path_, error);
   }
   const std::filesystem::path& path() const { return path_; }
+  bool kept = false;  // KeepScratch was called
 
  private:
   std::filesystem::path path_;
 };
 
+ScratchDirectory& Scratch() {
+  static ScratchDirectory directory;
+  return directory;
+}
+
 }  // namespace
 
-std::string ScratchPath(const std::string& tag) {
-  static const ScratchDirectory directory;
-  return (directory.path() / tag).string();
-}
+std::string ScratchPath(const std::string& tag) { return (Scratch().path() / tag).string(); }
+
+void KeepScratch() { Scratch().kept = true; }
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);

@@ -48,8 +48,12 @@ RunResult RunProgram(const std::vector<std::string>& argv, std::chrono::millisec
 
 // A path for a scratch file, unique to this process and `tag`: in a
 // directory of this process's own (TMPDIR or /tmp, coilsim-test-<pid>),
-// removed at exit unless a test failed or COILSIM_KEEP_SCRATCH is set.
+// removed at exit unless a test failed, KeepScratch was called or
+// COILSIM_KEEP_SCRATCH is set (and not 0).
 std::string ScratchPath(const std::string& tag);
+// Keeps this process's scratch files at exit (a program without gtest
+// tests that failed).
+void KeepScratch();
 std::string ReadFile(const std::string& path);
 
 }  // namespace coilsim::test
