@@ -654,6 +654,52 @@ Twelfth day (focused rounds in the sweeps: the default now; every trajectory cha
   found with and without the rounds, the rounds reading fewer columns (18 460 -> 9 532 when written);
   the choice of the contacts itself.
 
+Thirteenth day (the coil-coil broad phase; two solver ideas measured on stored problems, neither kept):
+
+- **The broad phase** (`physics/segment_broadphase.cc`). The detached coils' segments were in the active
+  coil's FCL tree, so every overlapping pair of two detached segments was listed and skipped at every
+  detection (thousands in a dense pack). They now have a tree of their own, collided with the active
+  coil's. The segments in the catheter stay in the active tree, parked far away in a subtree of their
+  own, and a segment that leaves the catheter has its leaf moved (FCL reuses the freed node) instead of
+  being registered: no step allocates once warmed up, those steps included (the allocation test now
+  asserts it for every step). Neighbouring segments are left out in the callback, and the pairs are
+  sorted (two counting passes), so that their order, and so the contacts' and the sweeps', no longer
+  depends on the trees' shape: every trajectory changes at round-off. The five-coil embolization, this
+  code and the code before side by side: main detection median per coil 0.27 / 0.44 / 0.60 / 0.76 / 1.19
+  ms before, 0.32 / 0.49 / 0.50 / 0.69 / 0.85 ms after; last coil 201 -> 234 steps/s, every step within
+  1.0 um, 0 steps taken again in sub-steps (1 before). In a first coil the parked leaves cost about 1 % of the
+  step (FCL's share of a sphere-3d run 3.9 -> 4.9 %, `perf`); a comparison sort of the pairs had cost
+  another 1.3 %, hence the counting sort. An unsorted variant of the same trees gave an embolization
+  with 498 solves at 500 sweeps and 5 um overlaps in its last coil: one run, which tells chance from
+  cause no better than the sorted one, but the sorted order is the one whose trajectory does not move
+  with FCL's balancing.
+- **A working set for the sweeps.** In the y+1.5 trajectory's tail (80 stored solves of 60 sweeps or
+  more, 178 to 205 contacts, 60 to 80 with a force) the sweeps were restricted to the contacts with a
+  force or a negative gap under the warm start, on a compact copy of their part of W, the others
+  checked once the set had converged (a negative gap joins the set, and the set is solved again): the
+  set held 111 to 158 of the contacts, took 2 to 4 rounds, and the solves took 9 800 sweeps instead of
+  6 360 (0.61 against 0.51 s): each round starts the slow part again.
+- **A direct step on the active set**, tried again (it had failed on the tenth day) with a line search
+  and on the normal forces alone (the tangential ones held): no step lowered the residual by more than
+  a few per cent. The active contacts' block of W, scaled by its diagonal blocks, has eigenvalues from
+  2e-6 to 30 (the system of a step 1e6); near the stopping point the residual sits in a run of about ten
+  neighbouring wall contacts (elements 17 to 28) each already stuck or sliding as in the converged
+  answer: what is slow is the distribution of the force along them, not the contact states.
+- **What the tolerance buys.** Solved on to 1e-7 (1093 sweeps), one of these problems shows the
+  displacements at the 1e-3 stop still 3.3e-3 d (0.8 um) from the converged ones at worst and the forces
+  5.6 % off: the stopping test is not loose in displacement terms, so a looser one was not tried.
+- **This edition's `make bench`** (63b8faa; a fast spell of the host, `BM_FreeMotionStep/200` 187 us;
+  the next commit, which moves the solver's scratch into a workspace the caller owns, gives the shipped
+  sphere-3d and the five-coil timelines to the bit): the thirteen first-coil runs have p99 3.81 to 17.10
+  ms per run (4.21 to 17.56 on the twelfth day), the median run 4.69 ms; for the first time two runs are
+  below 4 ms (x+6 3.92, x-1.5 3.81) and eight within 4.8 ms; pooled median 1.22 and p99 8.22 ms (1.19
+  and 8.02), no solve at 500 sweeps. The shipped run: median 0.93, p99 9.80 ms (1.01 and 12.34). The
+  five-coil embolization: every coil within 1.0 um at every step, no step taken again in sub-steps (1),
+  the last coil at 327 steps/s (226), its mean detection 0.58 ms a step (1.10) and its mean step 3.06
+  ms (4.42); 53.9 s of compute for the whole run (66.6 s). Latency p50 1.39, p99 4.12 ms. Segmentation
+  3.5 s. `BM_GaussSeidel` (a problem of 160 contacts now, the trajectory having moved): focused 6 sweeps
+  in 0.45 ms, plain 22 in 0.64 ms, NNCG 28 in 0.95 ms.
+
 What is left: at the median (about 60 contacts) the step is about 0.15 ms of free motion, 0.27 ms of
 main detection, 0.15 ms of compliance, 0.1 ms of solve and 0.31 ms of passes (ninth day, 50 mm, fast host).
 Detection, main and in the passes, is the largest part: about 9 fresh candidate lists a main detection
