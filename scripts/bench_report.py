@@ -688,6 +688,17 @@ Thirteenth day (the coil-coil broad phase; two solver ideas measured on stored p
 - **What the tolerance buys.** Solved on to 1e-7 (1093 sweeps), one of these problems shows the
   displacements at the 1e-3 stop still 3.3e-3 d (0.8 um) from the converged ones at worst and the forces
   5.6 % off: the stopping test is not loose in displacement terms, so a looser one was not tried.
+- **Longer focused rounds where W is formed whole** (a rule for the rounds' length meant to serve the
+  first coil, whose solves use W whole, and the dense pack, whose solves mostly use it by parts: 16
+  rounds within four times the sweep's changes on W whole and in the passes, the default by parts;
+  measured with a temporary switch, not kept in the code). The thirteen first-coil runs two at a time,
+  against the default two at a time just after: sweeps 0.97 M -> 0.61 M, pooled median 1.35 -> 1.38 ms,
+  pooled p99 9.32 -> 7.83 ms (the default's own runs, one at a time in `make bench`: 8.22 ms; two at a
+  time is slower in the tail by itself). But the five-coil embolization, beside the default's: coils 1
+  and 2 at 113 and 181 steps/s (448 and 403 in the default's run), 49 steps taken again in sub-steps,
+  and the last coil jammed at the catheter's exit against the detached coil before it (689 of its first
+  832 steps taken again in sub-steps; stopped there), the failure the eleventh day met with passes
+  without the bounce. Not the default.
 - **This edition's `make bench`** (63b8faa; a fast spell of the host, `BM_FreeMotionStep/200` 187 us;
   the next commit, which moves the solver's scratch into a workspace the caller owns, gives the shipped
   sphere-3d and the five-coil timelines to the bit): the thirteen first-coil runs have p99 3.81 to 17.10
