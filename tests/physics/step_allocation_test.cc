@@ -73,10 +73,13 @@ struct Tally {
   long at_release = 0;  // allocations in steps where a segment left the catheter
   long elsewhere = 0;   // in the other steps
   int release_steps = 0, contact_steps = 0, pass_steps = 0, substepped_steps = 0, jammed_steps = 0;
+  int obstacle_steps = 0;  // steps with contacts against a detached coil
 };
 
-// 400 steps of warm-up, then 400 steps counted one by one.
-Tally CountAllocations(const SimModel& model) {
+// With `detached_first` coils first deployed whole and detached (fixed
+// obstacles), the next one loaded: 400 steps of warm-up, then 400 steps
+// counted one by one.
+Tally CountAllocations(const SimModel& model, int detached_first = 0) {
   Tally t;
   CatheterPose tip;
   tip.tip_position_m = Vec3(0.0, 0.0, -1.5e-3);
@@ -86,10 +89,19 @@ Tally CountAllocations(const SimModel& model) {
   StepInput input;
   input.tip_pose = tip;
   input.push_speed_m_per_s = 30e-3;
+  for (int coil = 0; coil < detached_first; ++coil) {
+    for (int step = 0; step < 4000 && data.catheter.deployed_length_m < model.coils[coil].length_m - 1e-9; ++step) {
+      Step(model, input, &data);
+    }
+    EXPECT_GE(data.catheter.deployed_length_m, model.coils[coil].length_m - 1e-9) << "coil " << coil;
+    data.coils[coil].detached = true;
+    LoadCoil(model, coil + 1, &data);
+  }
   for (int step = 0; step < 400; ++step) Step(model, input, &data);
+  const int active = data.active_coil;
   auto free_segments = [&] {
     int count = 0;
-    const auto& held = data.coils[0].held;
+    const auto& held = data.coils[active].held;
     for (size_t k = 0; k + 1 < held.size(); ++k) count += !(held[k] && held[k + 1]);
     return count;
   };
@@ -106,6 +118,7 @@ Tally CountAllocations(const SimModel& model) {
     t.pass_steps += data.contact_stats.projection_passes > 0;
     t.substepped_steps += data.stats.substeps > 0;
     t.jammed_steps += data.stats.status == StepStatus::kJammed;
+    t.obstacle_steps += data.contact_stats.obstacle > 0;
   }
   return t;
 }
@@ -147,6 +160,19 @@ TEST(Step, NoAllocationInStepsTakenAgainInSubsteps) {
   EXPECT_EQ(t.at_release, 0);
   EXPECT_GT(t.substepped_steps, 10);
   EXPECT_GT(t.jammed_steps, 0);
+}
+
+// The same for a second coil among a first one deployed whole and detached:
+// the detached coil's own tree in the broad phase, collided with the active
+// coil's, and its contacts.
+TEST(Step, NoAllocationAmongADetachedCoil) {
+  SimModel model = BumpyDeployment();
+  model.coils.push_back(model.coils[0]);
+  const Tally t = CountAllocations(model, 1);
+  EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_EQ(t.at_release, 0);
+  EXPECT_GT(t.release_steps, 10);
+  EXPECT_GT(t.obstacle_steps, 100);
 }
 
 }  // namespace
