@@ -335,8 +335,9 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
   };
   const ContactSolverParams& params = model.contact.solver;
   // Each contact's squared change at its last relaxation, and the contacts
-  // a sweep changed (the focused rounds' choice, as in the main solve).
-  double* last_change = d.focus_change.data();
+  // a sweep changed (the focused rounds' choice, as in the main solve), in
+  // the solver's scratch.
+  double* last_change = d.solver.last_change.data();
   auto relax = [&](int a) {
     const double waa = w(a, a) / compliance_scale;
     double delta = 0.0;
@@ -351,8 +352,8 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
     last_change[a] = delta * delta;
     return delta != 0.0;
   };
-  int* moved = d.focus_order.data();
-  int* focus = d.focus_order.data() + m;
+  int* moved = d.solver.moved.data();
+  int* focus = d.solver.focus.data();
   double res = residual();
   int sweeps = 0;
   while (res > params.tolerance && sweeps < params.max_iterations) {

@@ -117,8 +117,6 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.contact_point_m.assign(cap, Vec3::Zero());
   d.contact_column_slot.assign(cap, -1);
   d.contact_match.assign(cap, -1);
-  d.focus_change.assign(cap, 0.0);
-  d.focus_order.assign(2 * static_cast<size_t>(cap), 0);
   d.solver.Reserve(cap);
   d.contact_w.setZero(3 * cap, 3 * cap);
   d.contact_q.setZero(3 * cap);

@@ -158,12 +158,9 @@ struct SimData {
   std::vector<Vec3> contact_point_m;   // m, each wall contact's point on the coil (the wall's blocks of W)
   std::vector<int> contact_column_slot;  // where contact c's block column of W is kept, -1: not formed
   std::vector<int> contact_match;        // contact c's index in previous_contacts (warm start), -1: none
-  // The projection passes' focused rounds (FocusedRounds): each contact's
-  // last squared change (cap entries); the contacts a sweep changed, then a
-  // round's choice (2 cap entries).
-  std::vector<double> focus_change;
-  std::vector<int> focus_order;
-  ContactSolverWorkspace solver;       // the main solve's scratch (cap contacts)
+  // The contact solves' scratch (cap contacts): the main solve's, and the
+  // projection passes' focused rounds (their changes and choices).
+  ContactSolverWorkspace solver;
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   // The loads the coil put on the wall this step (main solve and passes):
