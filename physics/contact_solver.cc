@@ -225,15 +225,24 @@ double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::Vecto
 }
 
 int MostChanged(const double* change, const int* candidates, int n, int k, int* order) {
-  std::copy(candidates, candidates + n, order);
-  if (k < n) {
-    std::nth_element(order, order + (k - 1), order + n, [&](int x, int y) { return change[x] > change[y]; });
-  } else {
-    k = n;
-  }
+  // One pass keeping the k largest so far in order[0, kept), largest first
+  // (insertion: k is about 10, and after the first few candidates most fail
+  // the test against the smallest kept). Called up to focus_rounds times a
+  // sweep, it was 8 % of a step at 150 contacts as a copy, nth_element and
+  // sort (perf, fourteenth day). Equal changes: the earlier candidate stays.
   int kept = 0;
-  for (int i = 0; i < k; ++i) {
-    if (change[order[i]] > 0.0) order[kept++] = order[i];
+  if (k <= 0) return 0;
+  for (int i = 0; i < n; ++i) {
+    const int c = candidates[i];
+    const double v = change[c];
+    if (!(v > 0.0)) continue;  // unchanged (or NaN): never chosen
+    if (kept == k && !(v > change[order[kept - 1]])) continue;
+    int j = kept < k ? kept++ : kept - 1;  // the smallest kept drops out when full
+    while (j > 0 && v > change[order[j - 1]]) {
+      order[j] = order[j - 1];
+      --j;
+    }
+    order[j] = c;
   }
   std::sort(order, order + kept);
   return kept;

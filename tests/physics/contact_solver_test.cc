@@ -5,9 +5,12 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <numeric>
+#include <random>
 #include <vector>
 
 namespace coilsim::physics {
@@ -341,6 +344,35 @@ TEST(ContactSolver, MostChangedPicksTheLargestChangesInListOrder) {
   EXPECT_EQ(order[2], 6);
   const double none[4] = {0.0, 0.0, 0.0, 0.0};
   EXPECT_EQ(MostChanged(none, all, 4, 2, order), 0);
+}
+
+// Against the definition, on random lists (distinct changes, a quarter of
+// them zero, candidates a shuffled subset): sort all by change, keep the k
+// largest that are not zero, in increasing order of contact.
+TEST(ContactSolver, MostChangedMatchesSortingEverything) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> value(0.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int m = 1 + static_cast<int>(rng() % 200);
+    std::vector<double> change(m);
+    for (double& v : change) v = rng() % 4 == 0 ? 0.0 : value(rng);
+    std::vector<int> candidates(m);
+    std::iota(candidates.begin(), candidates.end(), 0);
+    std::shuffle(candidates.begin(), candidates.end(), rng);
+    candidates.resize(1 + rng() % m);
+    const int n = static_cast<int>(candidates.size());
+    const int k = 1 + static_cast<int>(rng() % 16);
+    std::vector<int> expected = candidates;
+    std::sort(expected.begin(), expected.end(), [&](int a, int b) { return change[a] > change[b]; });
+    expected.resize(std::min(k, n));
+    expected.erase(std::remove_if(expected.begin(), expected.end(), [&](int c) { return change[c] == 0.0; }),
+                   expected.end());
+    std::sort(expected.begin(), expected.end());
+    std::vector<int> order(n);
+    const int kept = MostChanged(change.data(), candidates.data(), n, k, order.data());
+    ASSERT_EQ(kept, static_cast<int>(expected.size())) << "trial " << trial;
+    for (int i = 0; i < kept; ++i) EXPECT_EQ(order[i], expected[i]) << "trial " << trial << " at " << i;
+  }
 }
 
 // W given by columns (as W by parts gives it) and W dense: with the
