@@ -360,9 +360,14 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   // Coil-coil contacts: the active coil's free segments against each other
   // (not adjacent) and against detached coils, found on the start-of-step
   // configuration with capsules grown by the segment's free displacement.
+  // Two capsules grown by half the largest gap kept overlap wherever the
+  // pair's gap is within it: the main detection's alarm distance, a pass's
+  // tolerance (its boxes about 25 um smaller a side; the pairs left out are
+  // those the gap test below would reject).
   const int n_active = cm.element_count;
+  const double grow_m = radius + 0.5 * std::max(max_gap_m, 0.0);
   for (int k = 0; k < n_active; ++k) {
-    d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], radius + 0.5 * alarm + d.segment_moved_m[k], segment_free(k));
+    d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], grow_m + d.segment_moved_m[k], segment_free(k));
   }
   d.pairs.clear();
   d.broadphase.OverlappingPairs(&d.pairs);

@@ -12,10 +12,9 @@ namespace {
 using V3 = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
 
-// Tangential direction angle -> unit friction basis g(phi) = (1, -mu cos, -mu sin),
-// so that r = r_n g is on the cone's boundary, opposite the slip (cos, sin).
-V3 BoundaryDirection(double mu, double phi) { return V3(1.0, -mu * std::cos(phi), -mu * std::sin(phi)); }
-
+// The slip angle phi gives the cone's boundary direction g(phi) = (1, -mu cos
+// phi, -mu sin phi): r = r_n g is on the boundary, opposite the slip (cos, sin).
+//
 // Sliding solution of u = A r + b with u_n = 0 and u_T = lambda (cos phi, sin phi),
 // lambda >= 0, r = r_n g(phi), r_n >= 0. Returns false when none is found.
 // The slip angle phi is the root of cross(phi) = (cos, sin) x u_T(phi) with
@@ -30,10 +29,13 @@ bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, bool newton_
     bool ok = false;  // r_n >= 0 with a positive normal compliance along g
     double rn = 0.0, cross = 0.0, dot = 0.0;
     double slope = 0.0;  // d cross / d phi
+    double c = 0.0, s = 0.0;  // cos phi, sin phi
   };
   auto evaluate = [&](double phi) {
     Sample e;
     const double c = std::cos(phi), s = std::sin(phi);
+    e.c = c;
+    e.s = s;
     const V3 g(1.0, -mu * c, -mu * s);
     const V3 dg(0.0, mu * s, -mu * c);  // d g / d phi
     const double ag_n = a.row(0).dot(g);
@@ -51,7 +53,7 @@ bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, bool newton_
   };
   auto accept = [&](double phi, const Sample& e) {
     if (!e.ok || e.dot < 0.0) return false;
-    *r = e.rn * BoundaryDirection(mu, phi);
+    *r = e.rn * V3(1.0, -mu * e.c, -mu * e.s);  // g(phi), from the evaluation's sines
     *phi_out = phi;
     return true;
   };
