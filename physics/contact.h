@@ -57,6 +57,16 @@ struct ContactParams {
   // steps that went through after more than 10 passes, 22 of 440 had a run of
   // more than 10 that did not improve.
   int projection_stall_passes = 10;
+  // Focused rounds in the passes' sweeps (ContactSolverParams::focus_rounds;
+  // the other focus settings are the main solve's). A pass's local solve is
+  // scalar, one column update of m entries, so that choosing a round's
+  // contacts cost about as much as the round: at 90 mm of the sphere-3d
+  // deployment (150 contacts, 40 in a pass) the choice took 0.35 ms of the
+  // passes' 0.65 ms of sweeps a step. Without them, over the thirteen
+  // first-coil runs, pooled p99 8.2 -> 6.7 ms and the shipped run's 11.8 ->
+  // 4.1 ms; the five-coil embolization goes in whole either way, within
+  // 1 um (docs/BENCHMARKS.md, fourteenth day).
+  int pass_focus_rounds = 0;
   // A step whose passes leave an overlap above this jams (taken again in
   // sub-steps; kJammed if one of them jams too): the penetration budget (2 %
   // of a 10 coil's diameter).

@@ -334,9 +334,11 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
     return std::sqrt(sum) / (1.0 + q_norm);
   };
   const ContactSolverParams& params = model.contact.solver;
+  ContactSolverParams pass_focus = params;  // the main solve's focus settings, the passes' number of rounds
+  pass_focus.focus_rounds = model.contact.pass_focus_rounds;
   // Each contact's squared change at its last relaxation, and the contacts
-  // a sweep changed (the focused rounds' choice, as in the main solve), in
-  // the solver's scratch.
+  // a sweep changed (the focused rounds' choice, when the passes have them),
+  // in the solver's scratch.
   double* last_change = d.solver.last_change.data();
   auto relax = [&](int a) {
     const double waa = w(a, a) / compliance_scale;
@@ -361,7 +363,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
     for (int a = 0; a < m; ++a) {
       if (relax(a)) moved[moved_count++] = a;
     }
-    FocusedRounds(params, last_change, moved, moved_count, focus, relax);
+    FocusedRounds(pass_focus, last_change, moved, moved_count, focus, relax);
     ++sweeps;
     res = residual();
   }

@@ -83,17 +83,19 @@ TEST(CaseFile, TheSolversAccelerationIsOffUnlessTheCaseTurnsItOn) {
   EXPECT_TRUE(c.model.contact.solver.accelerate);
 }
 
-// The focused rounds are on by default (ContactParams: 8 rounds) and a case
-// can set or turn them off.
+// The focused rounds are on by default in the main solve (ContactParams: 8
+// rounds), off in the projection passes, and a case can set either.
 TEST(CaseFile, TheFocusedRoundsAreOnUnlessTheCaseTurnsThemOff) {
   Case c;
   std::string error;
   ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
   EXPECT_EQ(c.model.contact.solver.focus_rounds, 8);
+  EXPECT_EQ(c.model.contact.pass_focus_rounds, 0);
   const json off = FreeCase().patch(json::parse(
-      R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": 0, "focus_size": 20, "focus_repeats": 2, "focus_budget": 4}}])"));
+      R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": 0, "focus_size": 20, "focus_repeats": 2, "focus_budget": 4, "pass_focus_rounds": 8}}])"));
   ASSERT_TRUE(ParseCase(off, ".", &c, &error)) << error;
   EXPECT_EQ(c.model.contact.solver.focus_rounds, 0);
+  EXPECT_EQ(c.model.contact.pass_focus_rounds, 8);
   EXPECT_EQ(c.model.contact.solver.focus_size, 20);
   EXPECT_EQ(c.model.contact.solver.focus_repeats, 2);
   EXPECT_DOUBLE_EQ(c.model.contact.solver.focus_budget, 4.0);
@@ -124,6 +126,7 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": -1}}])", "focus_rounds"},
       {R"([{"op": "add", "path": "/contact", "value": {"focus_size": 0}}])", "focus_size"},
       {R"([{"op": "add", "path": "/contact", "value": {"focus_budget": -2}}])", "focus_budget"},
+      {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": -1}}])", "pass_focus_rounds"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
