@@ -363,9 +363,11 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   // Two capsules grown by half the largest gap kept overlap wherever the
   // pair's gap is within it: the main detection's alarm distance, a pass's
   // tolerance (its boxes about 25 um smaller a side; the pairs left out are
-  // those the gap test below would reject).
+  // those the gap test below would reject). The detached coils' boxes are
+  // grown by half the alarm distance (sim.cc), so against them the active
+  // coil's make up the rest where a gap kept exceeds the alarm distance.
   const int n_active = cm.element_count;
-  const double grow_m = radius + 0.5 * std::max(max_gap_m, 0.0);
+  const double grow_m = radius + std::max({0.5 * max_gap_m, max_gap_m - 0.5 * alarm, 0.0});
   for (int k = 0; k < n_active; ++k) {
     d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], grow_m + d.segment_moved_m[k], segment_free(k));
   }

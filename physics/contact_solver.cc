@@ -229,11 +229,10 @@ double NaturalMapResidual(const LocalContactProblem& problem, const Eigen::Vecto
 int MostChanged(const double* change, const int* candidates, int n, int k, int* order) {
   // One pass keeping the k largest so far in order[0, kept), largest first
   // (insertion: k is about 10, and after the first few candidates most fail
-  // the test against the smallest kept). Called up to focus_rounds times a
-  // sweep, it was 8 % of a step at 150 contacts as a copy, nth_element and
-  // sort (perf, fourteenth day). Equal changes: the earlier candidate stays.
-  int kept = 0;
+  // the test against the smallest kept). Equal changes: the earlier
+  // candidate stays (nth_element, used before, left that to the library).
   if (k <= 0) return 0;
+  int kept = 0;
   for (int i = 0; i < n; ++i) {
     const int c = candidates[i];
     const double v = change[c];

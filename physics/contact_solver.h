@@ -146,8 +146,10 @@ double NaturalMapResidual(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
 
 // The focused rounds' choice (ContactSolverParams::focus_rounds): of the
 // n candidates (contact indices), the k with the largest change[c] (all n
-// when k >= n), less those whose change is 0, written to the front of
-// `order` (which holds n ints) in increasing order of c; returns how many.
+// when k >= n), less those whose change is not > 0 (zero or NaN), written
+// to the front of `order` (which holds n ints) in increasing order of c;
+// returns how many (0 when k <= 0). Among equal changes the earlier
+// candidate is chosen. O(n k) at worst: meant for k of about 10.
 int MostChanged(const double* change, const int* candidates, int n, int k, int* order);
 
 // The focused rounds after a sweep, as `params` sets them (nothing when

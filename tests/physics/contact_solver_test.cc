@@ -368,11 +368,30 @@ TEST(ContactSolver, MostChangedMatchesSortingEverything) {
     expected.erase(std::remove_if(expected.begin(), expected.end(), [&](int c) { return change[c] == 0.0; }),
                    expected.end());
     std::sort(expected.begin(), expected.end());
-    std::vector<int> order(n);
+    std::vector<int> order(n + 4, -7);  // the 4 past the n it may use must stay untouched
     const int kept = MostChanged(change.data(), candidates.data(), n, k, order.data());
     ASSERT_EQ(kept, static_cast<int>(expected.size())) << "trial " << trial;
     for (int i = 0; i < kept; ++i) EXPECT_EQ(order[i], expected[i]) << "trial " << trial << " at " << i;
+    for (int i = n; i < n + 4; ++i) EXPECT_EQ(order[i], -7) << "trial " << trial;
   }
+}
+
+// Equal changes: the earlier candidate is chosen, whatever the contacts'
+// order; NaN is never chosen; nothing for k <= 0 or no candidate.
+TEST(ContactSolver, MostChangedBreaksTiesTowardTheEarlierCandidate) {
+  const double change[4] = {1.0, 1.0, 1.0, std::numeric_limits<double>::quiet_NaN()};
+  const int forward[4] = {0, 1, 2, 3};
+  const int backward[4] = {3, 2, 1, 0};
+  int order[4];
+  ASSERT_EQ(MostChanged(change, forward, 4, 2, order), 2);
+  EXPECT_EQ(order[0], 0);
+  EXPECT_EQ(order[1], 1);
+  ASSERT_EQ(MostChanged(change, backward, 4, 2, order), 2);
+  EXPECT_EQ(order[0], 1);
+  EXPECT_EQ(order[1], 2);
+  EXPECT_EQ(MostChanged(change, forward, 4, 4, order), 3);  // all but the NaN
+  EXPECT_EQ(MostChanged(change, forward, 4, 0, order), 0);
+  EXPECT_EQ(MostChanged(change, forward, 0, 2, order), 0);
 }
 
 // W given by columns (as W by parts gives it) and W dense: with the

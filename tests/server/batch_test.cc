@@ -85,15 +85,15 @@ TEST(CaseFile, TheSolversAccelerationIsOffUnlessTheCaseTurnsItOn) {
 
 // The focused rounds are on by default in the main solve (ContactParams: 8
 // rounds), off in the projection passes, and a case can set either.
-TEST(CaseFile, TheFocusedRoundsAreOnUnlessTheCaseTurnsThemOff) {
+TEST(CaseFile, TheFocusedRoundsHaveTheirDefaultsUnlessTheCaseSetsThem) {
   Case c;
   std::string error;
   ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
   EXPECT_EQ(c.model.contact.solver.focus_rounds, 8);
   EXPECT_EQ(c.model.contact.pass_focus_rounds, 0);
-  const json off = FreeCase().patch(json::parse(
+  const json set = FreeCase().patch(json::parse(
       R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": 0, "focus_size": 20, "focus_repeats": 2, "focus_budget": 4, "pass_focus_rounds": 8}}])"));
-  ASSERT_TRUE(ParseCase(off, ".", &c, &error)) << error;
+  ASSERT_TRUE(ParseCase(set, ".", &c, &error)) << error;
   EXPECT_EQ(c.model.contact.solver.focus_rounds, 0);
   EXPECT_EQ(c.model.contact.pass_focus_rounds, 8);
   EXPECT_EQ(c.model.contact.solver.focus_size, 20);
@@ -127,6 +127,8 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/contact", "value": {"focus_size": 0}}])", "focus_size"},
       {R"([{"op": "add", "path": "/contact", "value": {"focus_budget": -2}}])", "focus_budget"},
       {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": -1}}])", "pass_focus_rounds"},
+      {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": 101}}])", "pass_focus_rounds"},
+      {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": 1.5}}])", "pass_focus_rounds"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
