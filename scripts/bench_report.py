@@ -711,6 +711,68 @@ Thirteenth day (the coil-coil broad phase; two solver ideas measured on stored p
   3.5 s. `BM_GaussSeidel` (a problem of 160 contacts now, the trajectory having moved): focused 6 sweeps
   in 0.45 ms, plain 22 in 0.64 ms, NNCG 28 in 0.95 ms.
 
+Fourteenth day (the projection passes' sweeps without focused rounds; every trajectory changes):
+
+- **A profile of the tail** (`perf` on `coilsim_step_profile server/cases/sphere-3d.json 90 1000 10`: the
+  1000 steps after 90 mm deployed at 10 mm/s, about 150 contacts, 28 sweeps and 3.6 passes a step;
+  stopwatches in a temporary build, not kept). The passes' 1.4 to 1.9 ms a step were 0.69 ms of
+  detection, 0.18 of normal W, 0.49 of sweeps and 0.08 of correction. Of the passes' detection, the wall
+  took 0.51 ms, the broad phase 0.23 and the coil-coil narrow phase 0.12. The focused rounds' choice of
+  contacts (`MostChanged`) was 7 to 9 % of the step: 930 calls a step on 45 candidates on average, about
+  0.5 us a call, 698 of the calls from the passes.
+- **The choice in one pass.** It keeps the k largest by insertion, where it was a copy, `nth_element` and a
+  sort. In a microbenchmark with the changes in cache both take 90 to 100 ns a call at 45 candidates: in the
+  step the cost is the cache misses, not the algorithm. Kept because it is simpler and defines ties (the
+  earlier candidate wins; `nth_element` leaves the choice among equal changes to the library). Such a tie,
+  between the two contacts of one line contact, changed the sphere-3d trajectory from step 9435 on. Tested
+  against sorting everything (`ContactSolver.MostChangedMatchesSortingEverything`).
+- **Passes without focused rounds** (`contact.pass_focus_rounds`, default 0; the main solve keeps its 8).
+  A pass's local solve is a scalar with one column update of about 40 entries, so that choosing a round's
+  contacts costs about as much as the round itself.
+  - From the same state at 90 mm (step_profile, two runs of each, in turn): passes 1.70 / 2.02 -> 1.40 /
+    1.46 ms a step, of which sweeps 0.65 / 0.73 -> 0.45 / 0.46 ms; passes per step 3.9 -> 3.8.
+  - Whole runs, the same binary with one setting and then the other (the thirteen runs one at a time
+    beside the five-coil embolization): sweeps 0.97 M -> 0.91 M; pooled median 1.24 -> 1.22 ms; pooled p99
+    8.22 -> 6.74 ms; the shipped run's p99 11.8 -> 4.1 ms; runs with a p99 above 7.5 ms, four -> three.
+  - The embolization beside them: every coil within 1.0 um either way; 0 -> 5 steps taken again in
+    sub-steps; 70.7 -> 86.7 s of compute; the last coil at 334 -> 410 steps/s.
+  - A first pair of runs, with the kernel cutoff below in both: pooled p99 9.44 -> 6.58 ms.
+- **Tried and not kept: the wall kernel cut off beyond 8.5 sigma** (below e^-36 of its peak; the bound used
+  for the candidates' reach kept above the uncut kernel). Its exp was 5.5 % of the step, and about half of
+  the pairs of wall points in the filled 6 mm sac are that far apart: exp fell to 3.8 %.
+  - But with it, the second coil of `Step.NoAllocationAmongADetachedCoil` stuck at the catheter's exit
+    against the detached coil, with or without the passes' rounds: 0.5 or 5 mm out, every step jammed with
+    0.5 to 1.2 mm of overlap.
+  - And in the embolization with the passes' rounds, the third coil stuck at 62 mm for the last 9 s of the
+    gesture: every step jammed at 5.1 to 5.3 um.
+  - A change of 1e-16 in the kernel's sums moves the trajectories, and these two met a jam that no
+    sub-step gets out of (README, known limits). Without the cutoff both go through. Its gain was about 2 %
+    of the step: not kept.
+- **Tried and not kept: the last sweep's slip angle as the start of the sliding Newton in plain sweeps**
+  (NNCG's sweeps do that). With it from the set-up on, the state at 90 mm was another one (154 contacts
+  against 131), at 65 to 82 us a sweep against 68 to 69: nothing to show, not pursued.
+- **Kept, the same to the bit** (the shipped sphere-3d timeline checked):
+  - the sliding solve takes g(phi) from its evaluation's sines: one sincos less for each sliding contact
+    solved;
+  - a pass's broad-phase boxes are grown by the pass's own gap (1 um) instead of the alarm distance. The
+    pairs they leave out are those the narrow phase rejects; the change in time was within the noise.
+- **This edition's `make bench`** (647c777, the passes without rounds; the commit after it changes comments,
+  tests and a formula that gives the same boxes, and the shipped sphere-3d timeline was checked to be the
+  same to the bit; `BM_FreeMotionStep/200` 197 us, 187 on the thirteenth day). The thirteen first-coil
+  runs: p99 3.76 to 14.43 ms per run (3.81 to 17.10), the median run 4.57 ms (4.69); three runs below 4 ms
+  (x+6 3.80, x-3 3.90, y-6 3.76) and ten within 4.9 ms, three above 7.5 ms (x-6 7.63, x+1.5 8.78, x+3
+  14.43); pooled median 1.19 and p99 6.56 ms (1.22 and 8.22); no solve at 500 sweeps. The shipped run:
+  median 1.29, p99 4.90 ms (0.93 and 9.80). The five-coil embolization: every coil within 1.0 um at every
+  step, 5 steps taken again in sub-steps (0), the last coil at 409 steps/s (327), 67.8 s of step compute
+  (53.9): its fourth coil met solves of 33 sweeps on average at 281 contacts (3.1 ms a solve). Over the
+  three embolizations of the day with the passes' rounds off, their compute ranged over the trajectories
+  met, not the setting (the stages that changed were the main solve's). Latency p50 1.38, p99 4.71 ms.
+  Segmentation 4.2 s (3.5; a slower spell of the host, the threshold stage 1.35 s against 0.9).
+- **The tail that is left** (the steps above 4 ms, 5.1 % of the thirteen runs' steps): median 4.71 ms,
+  with 144 contacts, 15 sweeps and 4 passes; its stages' medians are 0.27 ms of free motion, 0.90 of
+  detection, 1.05 of compliance, 1.09 of solve and 1.34 of passes. Four stages of about a millisecond
+  each: meeting 4 ms everywhere needs each of them smaller, not one.
+
 What is left: at the median (about 60 contacts) the step is about 0.15 ms of free motion, 0.27 ms of
 main detection, 0.15 ms of compliance, 0.1 ms of solve and 0.31 ms of passes (ninth day, 50 mm, fast host).
 Detection, main and in the passes, is the largest part: about 9 fresh candidate lists a main detection
@@ -725,7 +787,9 @@ to 190 contacts with a near-singular normal problem, where the sweeps ran to the
 that the flickering contact set and the passes' bounce spoil (eleventh day). The focused rounds (twelfth
 day) took the capped solves out of all thirteen trajectories; what is left of the tail is steps of 140 to
 210 contacts with a solve of 100 to 130 sweeps, passes of 3 to 5 ms, detection and compliance of 1 to 2.5 ms
-each: no single stage. Next: passes without the bounce (they need detached coils that can be pushed
+each: no single stage. Without the passes' focused rounds (fourteenth day) the pooled p99 of the thirteen
+runs is 6.6 ms and the steps above 4 ms take about a millisecond in each of detection, compliance, solve
+and passes. Next: passes without the bounce (they need detached coils that can be pushed
 aside), and a solver whose work does not grow with the conditioning (a Newton method on the whole
 nonsmooth problem with the sweeps as its fallback); neither was started. The five-coil embolization
 needs detached coils that move."""
