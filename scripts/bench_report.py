@@ -729,8 +729,9 @@ Fourteenth day (the projection passes' sweeps without focused rounds; every traj
 - **Passes without focused rounds** (`contact.pass_focus_rounds`, default 0; the main solve keeps its 8).
   A pass's local solve is a scalar with one column update of about 40 entries, so that choosing a round's
   contacts costs about as much as the round itself.
-  - From the same state at 90 mm (step_profile, two runs of each, in turn): passes 1.70 / 2.02 -> 1.40 /
-    1.46 ms a step, of which sweeps 0.65 / 0.73 -> 0.45 / 0.46 ms; passes per step 3.9 -> 3.8.
+  - From the same state at 90 mm (step_profile, two runs of each, in turn, in the build that also had the
+    kernel cutoff below): passes 1.70 / 2.02 -> 1.40 / 1.46 ms a step, of which sweeps 0.65 / 0.73 -> 0.45 /
+    0.46 ms; passes per step 3.9 -> 3.8.
   - Whole runs, the same binary with one setting and then the other (the thirteen runs one at a time
     beside the five-coil embolization): sweeps 0.97 M -> 0.91 M; pooled median 1.24 -> 1.22 ms; pooled p99
     8.22 -> 6.74 ms; the shipped run's p99 11.8 -> 4.1 ms; runs with a p99 above 7.5 ms, four -> three.
