@@ -98,13 +98,13 @@ Tally CountAllocations(const SimModel& model, int detached_first = 0) {
     LoadCoil(model, coil + 1, &data);
     // The next coil comes out 0.6 mm (more than two wire diameters) beside
     // the detached coil's end, which lies at the old mouth along the
-    // catheter's axis: straight out of the same mouth, whether it can get
-    // past that end depends on where the round-off of the whole first
-    // deployment left it: in 3 of 8 variants (the wall kernel cut off at
-    // e^-20 to e^-60 of its peak, with and without focused rounds in the
-    // passes) the second coil stuck there for good (README, known limits);
-    // in none from 0.6 mm aside. Every node
-    // of the loaded coil is held, so the catheter's move carries it whole.
+    // catheter's axis. Straight out of the same mouth, whether it gets past
+    // that end depends on where the round-off of the whole first deployment
+    // left it: in 3 of 8 variants (the wall kernel cut off at e^-20 to e^-60
+    // of its peak, with and without focused rounds in the passes) the second
+    // coil stuck there for good (README, known limits); from 0.6 mm aside,
+    // in none. Every node of the loaded coil is held, so the catheter's move
+    // carries it whole.
     tip.tip_position_m.x() += 0.6e-3;
     input.tip_pose = tip;
   }
