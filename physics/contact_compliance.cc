@@ -108,20 +108,47 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
   });
   for (int a = 0; a < m; ++a) slot_of_contact_[a] = -1;
   contact_of_slot_.clear();
+  // Slots [0, based) hold their rows as they were at node `base`, and
+  // p = (-G_base) ... (-G_{at-1}) carries them all to node `at` at once (one
+  // 6 x 6 product per node instead of one K x 6 product per slot); slots
+  // [based, active) are carried one by one and are current at `at`. When
+  // what carrying the current slots one by one has cost since the last
+  // rebase reaches half of what a rebase costs (one product per based
+  // slot), all slots are rebased at `at` (half: the fastest of 1/8, 1/4,
+  // 1/2 and 1 in BM_ContactCompliance). The same products as carrying each
+  // row along, grouped differently (equal to round-off).
   int active = 0;  // slots in use: contacts with an entry at a node already passed
+  int based = 0;
+  int pending = 0;  // slot-nodes carried one by one since the last rebase
+  Mat6 p = Mat6::Identity();
+  const auto rebase = [&]() {
+    for (int slot = 0; slot < based; ++slot) {
+      auto z = carried_.template middleRows<K>(K * slot);
+      const Eigen::Matrix<double, K, 6> row = z;
+      z.noalias() = row * p;
+    }
+    p.setIdentity();
+    based = active;
+    pending = 0;
+  };
   int at = entries_.front().node;
   size_t e = 0;
   while (e < entries_.size()) {
     const int j = entries_[e].node;
-    // Carry Z from node `at` to node j: Z <- Z (-G_at), slot by slot
-    // (fixed-size K x 6 blocks: no general matrix product).
+    // Carry Z from node `at` to node j: Z <- Z (-G_at).
     for (; at < j; ++at) {
-      const Mat6 minus_gain = -system.gain(at);
-      for (int slot = 0; slot < active; ++slot) {
+      const Mat6& gain = system.gain(at);
+      if (based > 0) {
+        const Mat6 carried = p;
+        p.noalias() = -(carried * gain);
+      }
+      for (int slot = based; slot < active; ++slot) {
         auto z = carried_.template middleRows<K>(K * slot);
         const Eigen::Matrix<double, K, 6> row = z;
-        z.noalias() = row * minus_gain;
+        z.noalias() = -(row * gain);
       }
+      pending += active - based;
+      if (2 * pending >= based) rebase();
     }
     size_t end = e;
     while (end < entries_.size() && entries_[end].node == j) ++end;
@@ -135,7 +162,14 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
       // them here scattered one block into every block column, which at
       // 500 contacts cost most of the time).
       auto column = w.middleCols<K>(K * ef.contact);
-      for (int slot = 0; slot < active; ++slot) {
+      if (based > 0) {
+        const Loads v = p * y;  // the based slots' rows times p, applied to y instead
+        for (int slot = 0; slot < based; ++slot) {
+          const int a = contact_of_slot_[slot];
+          column.template middleRows<K>(K * a).noalias() += carried_.template middleRows<K>(K * slot) * v;
+        }
+      }
+      for (int slot = based; slot < active; ++slot) {
         const int a = contact_of_slot_[slot];
         column.template middleRows<K>(K * a).noalias() += carried_.template middleRows<K>(K * slot) * y;
       }
@@ -153,6 +187,25 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
         slot_of_contact_[eg.contact] = slot;
         contact_of_slot_.push_back(eg.contact);
         carried_.middleRows<K>(K * slot).setZero();
+      } else if (slot < based) {
+        // A based slot takes a new entry: it becomes current (its row
+        // times p) and moves to the end of the based ones, which then
+        // count one fewer.
+        const int last = --based;
+        if (slot != last) {
+          const Eigen::Matrix<double, K, 6> moved = carried_.template middleRows<K>(K * slot);
+          carried_.template middleRows<K>(K * slot) = carried_.template middleRows<K>(K * last);
+          carried_.template middleRows<K>(K * last) = moved;
+          const int other = contact_of_slot_[last];
+          contact_of_slot_[slot] = other;
+          slot_of_contact_[other] = slot;
+          contact_of_slot_[last] = eg.contact;
+          slot_of_contact_[eg.contact] = last;
+          slot = last;
+        }
+        auto z = carried_.template middleRows<K>(K * slot);
+        const Eigen::Matrix<double, K, 6> row = z;
+        z.noalias() = row * p;
       }
       carried_.block<K, 3>(K * slot, 0) += eg.weight * frames[eg.contact].template topRows<K>();
     }

@@ -15,10 +15,17 @@
 // Z_a(j) = sum_{k: n_k < j} r_k (-G_{n_k}) ... (-G_{j-1}) (K x 6), and at
 // every node j that a contact touches, Z_a(j) C_jj r_l^T adds the pairs
 // (n_k < j, n_l = j) to W_ab and their transposes to W_ba; pairs at one node
-// use C_jj directly. The cost is O(N K m) for the rows carried (one
-// (K m_active) x 6 times 6 x 6 product per node) plus O(m^2 K^2) for W,
-// against O(N K m) block solves of 6 x 6 (four times the work per node) for
-// X = C H^T. The correction X f is then a single solve of A dq = H^T f.
+// use C_jj directly. The rows are carried in groups: those that reached a
+// node `base` stay as they were there while one 6 x 6 product
+// P = (-G_base) ... (-G_{j-1}) follows the sweep, and Z_a(j) C_jj r_l^T is
+// taken as Z_a(base) (P C_jj r_l^T); they are rebased (Z_a <- Z_a P) only
+// from time to time, and a grouped row that takes a new entry is rebased
+// alone. The cost is O(m^2 K^2) for W plus, for the rows carried, far less
+// than O(N K m) (one (K m_active) x 6 times 6 x 6 product per node, the
+// cost before the grouping: 0.63 -> 0.49 ms of the step's 2.3 at 120-130
+// contacts), against O(N K m) block solves of 6 x 6 (four times the work
+// per node) for X = C H^T. The correction X f is then a single solve of
+// A dq = H^T f.
 //
 // Held nodes are decoupled rows of A (identity, no neighbours): a contact
 // gives them no entry, and their zero gain stops what is carried across them.

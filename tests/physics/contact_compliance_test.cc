@@ -2,7 +2,11 @@
 // checked against the dense inverse of the same matrix (Eigen's LLT).
 #include "physics/contact_compliance.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -224,6 +228,107 @@ TEST(ContactSpaceCompliance, ReusedObjectHeldEndAndEdgeNodes) {
   };
   check(1, pass, 6);
   check(3, main, 5);  // and back: nothing left over from the passes
+}
+
+// A chain like the coil's: each element a stiffness of rank 6 (its rigid
+// motions free), a light mass on every node, so that C couples the two
+// ends of the chain about as strongly as neighbours (the random chains
+// above are diagonally dominant: their C decays along the chain and would
+// hide an error at a distance). 180 nodes, 100 contacts packed densely
+// at places and sparse at others, a third of them self-contacts with a
+// segment far away, a held run in the middle: the rows carried along are
+// rebased at many nodes and based rows take new entries. Each block of W
+// is checked against the dense inverse relative to its own diagonal
+// blocks (sqrt(|W_aa| |W_bb|)), which a far block's error would not hide in.
+void CheckLongStiffChain(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 180;
+  const int held_begin = 120, held_end = 124;  // nodes 120 .. 123 held
+  BlockTridiagonal chain;
+  chain.Resize(n);
+  chain.SetZero();
+  for (int i = 0; i < n; ++i) chain.diag(i) = 1e-3 * Mat6::Identity();
+  for (int e = 0; e + 1 < n; ++e) {
+    Eigen::Matrix<double, 12, 6> r;
+    for (int row = 0; row < 12; ++row)
+      for (int col = 0; col < 6; ++col) r(row, col) = u(rng);
+    const Eigen::Matrix<double, 12, 12> ke = r * r.transpose();
+    chain.diag(e) += ke.topLeftCorner<6, 6>();
+    chain.diag(e + 1) += ke.bottomRightCorner<6, 6>();
+    chain.upper(e) += ke.topRightCorner<6, 6>();
+  }
+  for (int h = held_begin; h < held_end; ++h) {
+    chain.diag(h).setIdentity();
+    chain.upper(h - 1).setZero();
+    chain.upper(h).setZero();
+  }
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) {
+    dense.block<6, 6>(6 * i, 6 * i) = chain.diag(i);
+    if (i + 1 < n) {
+      dense.block<6, 6>(6 * i, 6 * i + 6) = chain.upper(i);
+      dense.block<6, 6>(6 * i + 6, 6 * i) = chain.upper(i).transpose();
+    }
+  }
+  ASSERT_TRUE(chain.Factorize());
+  const Eigen::MatrixXd inverse = dense.llt().solve(Eigen::MatrixXd::Identity(6 * n, 6 * n));
+  ASSERT_LT((dense * inverse - Eigen::MatrixXd::Identity(6 * n, 6 * n)).norm(), 1e-6);
+  const int m = 100;
+  std::vector<Eigen::Matrix3d> frames(m);
+  std::vector<int> first_node(m);
+  ContactSpaceCompliance compliance;
+  compliance.Resize(n, m);
+  compliance.Update(chain);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(3 * m, 6 * n);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> dense_part(10, 40), anywhere(0, n - 2);
+  for (int ci = 0; ci < m; ++ci) {
+    frames[ci] = RandomFrame(&rng);
+    const int e = ci < 50 ? dense_part(rng) : anywhere(rng);  // 50 contacts within 31 elements
+    first_node[ci] = e;
+    const double xi = unit(rng);
+    std::vector<std::pair<int, double>> nodes = {{e, 1.0 - xi}, {e + 1, xi}};
+    if (ci % 3 == 1) {
+      const int o = anywhere(rng);
+      const double eta = unit(rng);
+      nodes.push_back({o, -(1.0 - eta)});
+      nodes.push_back({o + 1, -eta});
+    }
+    for (const auto& [node, weight] : nodes) {
+      if (node >= held_begin && node < held_end) continue;
+      compliance.AddEntry(ci, node, weight);
+      h.block(3 * ci, 6 * node, 3, 3) += weight * frames[ci];
+    }
+  }
+  const Eigen::MatrixXd inverse_h = inverse * h.transpose();
+  for (const int k : {3, 1}) {
+    Eigen::MatrixXd expected(k * m, k * m);
+    for (int ci = 0; ci < m; ++ci) {
+      for (int cj = 0; cj < m; ++cj) {
+        expected.block(k * ci, k * cj, k, k) = h.middleRows(3 * ci, k) * inverse_h.middleCols(3 * cj, k);
+      }
+    }
+    Eigen::MatrixXd w(k * m, k * m);
+    compliance.Compute(chain, k, frames, m, w);
+    double worst = 0.0, far_coupling = 0.0;
+    for (int a = 0; a < m; ++a) {
+      for (int b = 0; b < m; ++b) {
+        const double scale =
+            std::sqrt(expected.block(k * a, k * a, k, k).norm() * expected.block(k * b, k * b, k, k).norm());
+        worst = std::max(worst, (w.block(k * a, k * b, k, k) - expected.block(k * a, k * b, k, k)).norm() / scale);
+        if (first_node[a] + 80 < first_node[b] && first_node[b] < held_begin - 1) {  // far apart, one side of the held run
+          far_coupling = std::max(far_coupling, expected.block(k * a, k * b, k, k).norm() / scale);
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-8) << "k = " << k << ", seed " << seed;
+    EXPECT_GT(far_coupling, 0.1) << "k = " << k;  // the test means something: C couples far contacts
+  }
+}
+
+TEST(ContactSpaceCompliance, LongStiffChainMatchesTheDenseInverse) {
+  for (unsigned seed = 1; seed <= 3; ++seed) CheckLongStiffChain(seed);
 }
 
 TEST(ContactSpaceCompliance, NoEntriesGiveZero) {
