@@ -14,6 +14,7 @@ void ContactSpaceCompliance::Resize(int node_count, int max_contacts) {
   contact_of_slot_.reserve(max_contacts);
   carried_.setZero(3 * max_contacts, 6);
   by_contact_.reserve(4 * static_cast<size_t>(max_contacts));
+  partnered_.reserve(4 * static_cast<size_t>(max_contacts));
   contact_start_.reserve(static_cast<size_t>(max_contacts) + 1);
   loads_.setZero(6 * static_cast<Eigen::Index>(node_count), 3);
 }
@@ -131,6 +132,7 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
     based = active;
     pending = 0;
   };
+  partnered_.assign(entries_.size(), 0);
   int at = entries_.front().node;
   size_t e = 0;
   while (e < entries_.size()) {
@@ -152,26 +154,55 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
     }
     size_t end = e;
     while (end < entries_.size() && entries_[end].node == j) ++end;
+    size_t next_end = end;  // the entries at node j + 1: [end, next_end)
+    while (next_end < entries_.size() && entries_[next_end].node == j + 1) ++next_end;
     const Mat6& c = inverse_diagonal_[j];
+    size_t next = end;  // partners at j + 1, walked in contact order with f
     for (size_t f = e; f < end; ++f) {
       const Entry& ef = entries_[f];
       const Rows rf = ef.weight * frames[ef.contact].template topRows<K>();
       const Loads y = c.leftCols<3>() * rf.transpose();  // C_jj r_f^T
+      // The same contact's entry at j + 1 (a segment's other node), if
+      // any, is taken here with f: the rows carried to j meet
+      // C_jj r_f^T + C_{j,j+1} r_g^T in one product, C_{j,j+1} = -G_j C_{j+1,j+1},
+      // and so do the entries at j (the pairs (j, j + 1)); at j + 1, g
+      // meets only the entries there.
+      while (next < next_end && entries_[next].contact < ef.contact) ++next;
+      Loads load = y;
+      // (An entry taken with its own partner at j - 1 takes none: its
+      // load does not meet the carried rows.)
+      if (!partnered_[f] && next < next_end && entries_[next].contact == ef.contact) {
+        const Entry& partner = entries_[next];
+        partnered_[next] = 1;
+        ++next;
+        const Loads y_next = inverse_diagonal_[j + 1].leftCols<3>() *
+                             (partner.weight * frames[ef.contact].template topRows<K>()).transpose();
+        const Loads coupled = -(system.gain(j) * y_next);  // C_{j,j+1} r_g^T
+        load += coupled;
+        auto column = w.middleCols<K>(K * ef.contact);
+        for (size_t g = e; g < end; ++g) {  // pairs (entry at j, partner at j + 1)
+          const Entry& eg = entries_[g];
+          column.template middleRows<K>(K * eg.contact).noalias() +=
+              (eg.weight * frames[eg.contact].template topRows<K>()) * coupled.template topRows<3>();
+        }
+      }
       // Pairs (n_k < j, n_l = j), into the block column of contact ef
       // only (its transposes come with the symmetrisation below: writing
       // them here scattered one block into every block column, which at
       // 500 contacts cost most of the time).
       auto column = w.middleCols<K>(K * ef.contact);
-      if (based > 0) {
-        const Loads v = p * y;  // the based slots' rows times p, applied to y instead
-        for (int slot = 0; slot < based; ++slot) {
-          const int a = contact_of_slot_[slot];
-          column.template middleRows<K>(K * a).noalias() += carried_.template middleRows<K>(K * slot) * v;
+      if (!partnered_[f]) {  // else taken at j - 1 with its partner
+        if (based > 0) {
+          const Loads v = p * load;  // the based slots' rows times p, applied to the load instead
+          for (int slot = 0; slot < based; ++slot) {
+            const int a = contact_of_slot_[slot];
+            column.template middleRows<K>(K * a).noalias() += carried_.template middleRows<K>(K * slot) * v;
+          }
         }
-      }
-      for (int slot = based; slot < active; ++slot) {
-        const int a = contact_of_slot_[slot];
-        column.template middleRows<K>(K * a).noalias() += carried_.template middleRows<K>(K * slot) * y;
+        for (int slot = based; slot < active; ++slot) {
+          const int a = contact_of_slot_[slot];
+          column.template middleRows<K>(K * a).noalias() += carried_.template middleRows<K>(K * slot) * load;
+        }
       }
       for (size_t g = e; g < end; ++g) {  // pairs at node j (both orders: half now, half by the symmetrisation)
         const Entry& eg = entries_[g];

@@ -20,16 +20,22 @@
 // P = (-G_base) ... (-G_{j-1}) follows the sweep, and Z_a(j) C_jj r_l^T is
 // taken as Z_a(base) (P C_jj r_l^T); they are rebased (Z_a <- Z_a P) only
 // from time to time, and a grouped row that takes a new entry is rebased
-// alone. The cost is O(m^2 K^2) for W plus, for the rows carried, far less
-// than O(N K m) (one (K m_active) x 6 times 6 x 6 product per node, the
-// cost before the grouping: 0.63 -> 0.49 ms of the step's 2.3 at 120-130
-// contacts), against O(N K m) block solves of 6 x 6 (four times the work
-// per node) for X = C H^T. The correction X f is then a single solve of
-// A dq = H^T f.
+// alone. A contact's entries at nodes j and j + 1 (a segment's two nodes)
+// meet the rows carried to j together, as the one load
+// C_jj r_j^T + C_{j,j+1} r_{j+1}^T (C_{j,j+1} = -G_j C_{j+1,j+1}), which
+// halves the pair products. The cost is O(m^2 K^2) for W plus, for the rows
+// carried, far less than O(N K m) (one (K m_active) x 6 times 6 x 6 product
+// per node, the cost before the grouping), against O(N K m) block solves of
+// 6 x 6 (four times the work per node) for X = C H^T. On the same states of
+// the sphere-3d deployment (Compute alone, median of 200, k = 3), 52 / 95 /
+// 109 contacts: carried per node 103 / 340 / 455 us, grouped 54 / 182 /
+// 229, grouped with the joint loads 47 / 143 / 178. The correction X f is
+// then a single solve of A dq = H^T f.
 //
 // Held nodes are decoupled rows of A (identity, no neighbours): a contact
 // gives them no entry, and their zero gain stops what is carried across them.
 #include <cassert>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -88,6 +94,7 @@ class ContactSpaceCompliance {
 
   std::vector<Mat6> inverse_diagonal_;  // C_jj
   std::vector<Entry> entries_;
+  std::vector<uint8_t> partnered_;       // per entry (in Compute's order): met the carried rows with its contact's entry at the node before
   std::vector<Entry> by_contact_;        // entries_ grouped by contact (GroupEntries), by node within a contact
   std::vector<int> contact_start_;       // contact c's entries: by_contact_[contact_start_[c] .. contact_start_[c + 1])
   Eigen::Matrix<double, Eigen::Dynamic, 3> loads_;  // 6N x 3, Column's right-hand sides and solution
