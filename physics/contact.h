@@ -67,6 +67,12 @@ struct ContactParams {
   // 4.1 ms; the five-coil embolization goes in whole either way, within
   // 1 um (docs/BENCHMARKS.md, fourteenth day).
   int pass_focus_rounds = 0;
+  // The main solve's sweeps read W (whole form) held in single precision:
+  // half the bytes of W, whose reading bounds a sweep once W outgrows the
+  // core's cache (3m x 3m doubles are 1.2 MB at 130 contacts). W in single
+  // precision is within 6e-8 of its largest entries; the products are taken
+  // in double (docs/BENCHMARKS.md, fifteenth day).
+  bool single_precision_w = true;
   // A step whose passes leave an overlap above this jams (taken again in
   // sub-steps; kJammed if one of them jams too): the penetration budget (2 %
   // of a 10 coil's diameter).

@@ -442,8 +442,14 @@ void ContactResponse(const SimModel& model, SimData* data) {
     r[3 * a] = std::max(r[3 * a], 0.0);
     r.segment<3>(3 * a) = ProjectOntoCone(r.segment<3>(3 * a), mu[a]);
   }
+  // The sweeps on W in single precision (ContactParams::single_precision_w),
+  // packed 3m x 3m.
+  const bool single = !by_parts && model.contact.single_precision_w;
+  Eigen::Map<Eigen::MatrixXf> w_single(d.contact_w_single.data(), single ? 3 * m : 0, single ? 3 * m : 0);
+  if (single) w_single = w.cast<float>();
   const double compliance_s = clock.Lap();
   const ContactSolverStats solve = by_parts ? SolveContacts(*columns, q, mu, model.contact.solver, r, u, &d.solver)
+                                   : single ? SolveContacts(w_single, q, mu, model.contact.solver, r, u, &d.solver)
                                             : SolveContacts(w, q, mu, model.contact.solver, r, u, &d.solver);
   stats.w_columns = by_parts ? columns->columns_formed() : m;
   const double solve_s = clock.Lap();

@@ -278,12 +278,39 @@ class DenseColumns : public ComplianceColumns {
   const Eigen::Ref<const Eigen::MatrixXd>& w_;
 };
 
+class DenseSingleColumns : public ComplianceColumns {
+ public:
+  explicit DenseSingleColumns(const Eigen::Ref<const Eigen::MatrixXf>& w) : w_(w) {}
+  Eigen::Matrix3d Diagonal(int c) override { return w_.block<3, 3>(3 * c, 3 * c).cast<double>(); }
+  const double* Column(int, Eigen::Index*) override { return nullptr; }
+  const float* SingleColumn(int c, Eigen::Index* stride) override {
+    *stride = w_.outerStride();
+    return w_.data() + 3 * c * w_.outerStride();
+  }
+
+ private:
+  const Eigen::Ref<const Eigen::MatrixXf>& w_;
+};
+
 using ColumnView = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>, 0, Eigen::OuterStride<>>;
 
-ColumnView ColumnOf(ComplianceColumns& w, int c, Eigen::Index rows) {
+// y += W_c x over the first `rows` rows of contact c's block column, in
+// double whichever precision W is held in.
+void AddColumnTimes(ComplianceColumns& w, int c, Eigen::Index rows, const V3& x, Eigen::Ref<Eigen::VectorXd> y) {
   Eigen::Index stride = 0;
+  if (const float* single = w.SingleColumn(c, &stride)) {
+    const float* c0 = single;
+    const float* c1 = single + stride;
+    const float* c2 = single + 2 * stride;
+    double* out = y.data();
+    const double x0 = x[0], x1 = x[1], x2 = x[2];
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      out[i] += static_cast<double>(c0[i]) * x0 + static_cast<double>(c1[i]) * x1 + static_cast<double>(c2[i]) * x2;
+    }
+    return;
+  }
   const double* data = w.Column(c, &stride);
-  return ColumnView(data, rows, 3, Eigen::OuterStride<>(stride));
+  y.noalias() += ColumnView(data, rows, 3, Eigen::OuterStride<>(stride)) * x;
 }
 
 }  // namespace
@@ -294,7 +321,7 @@ void ComplianceColumns::Displacements(const Eigen::Ref<const Eigen::VectorXd>& q
   const Eigen::Index m = r.size() / 3;
   for (Eigen::Index c = 0; c < m; ++c) {
     const V3 rc = r.segment<3>(3 * c);
-    if (rc.squaredNorm() > 0.0) u.noalias() += ColumnOf(*this, static_cast<int>(c), 3 * m) * rc;
+    if (rc.squaredNorm() > 0.0) AddColumnTimes(*this, static_cast<int>(c), 3 * m, rc, u);
   }
 }
 
@@ -303,6 +330,14 @@ ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, con
                                  Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
                                  ContactSolverWorkspace* workspace) {
   DenseColumns columns(w);
+  return SolveContacts(columns, q, mu, params, r, u, workspace);
+}
+
+ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXf>& w, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
+                                 ContactSolverWorkspace* workspace) {
+  DenseSingleColumns columns(w);
   return SolveContacts(columns, q, mu, params, r, u, workspace);
 }
 
@@ -370,7 +405,7 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
     if (params.accelerate) change.segment<3>(3 * c) = delta2 > 0.0 ? delta : V3::Zero();  // what was applied
     if (delta2 > 0.0) {
       r.segment<3>(3 * c) = rc;
-      u.noalias() += ColumnOf(w, static_cast<int>(c), 3 * m) * delta;
+      AddColumnTimes(w, static_cast<int>(c), 3 * m, delta, u);
     }
     last_change[c] = delta2;
     return delta2;
@@ -423,7 +458,7 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
         for (Eigen::Index c = 0; c < m; ++c) {
           const V3 pc = p.segment<3>(3 * c);
           if (r.segment<3>(3 * c).squaredNorm() == 0.0 && pc.squaredNorm() > 0.0) {
-            wp.noalias() -= ColumnOf(w, static_cast<int>(c), 3 * m) * pc;
+            AddColumnTimes(w, static_cast<int>(c), 3 * m, -pc, wp);
             p.segment<3>(3 * c).setZero();
           }
         }

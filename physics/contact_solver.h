@@ -111,6 +111,14 @@ ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXd>& w, con
                                  Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
                                  ContactSolverWorkspace* workspace = nullptr);
 
+// The same with W held in single precision (w is 3m x 3m): its sweeps read
+// half the bytes. Within 1e-7 of W relative to its largest entries, which
+// the answer meets within about 1e-7 times W's condition number.
+ContactSolverStats SolveContacts(const Eigen::Ref<const Eigen::MatrixXf>& w, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& mu, const ContactSolverParams& params,
+                                 Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> u,
+                                 ContactSolverWorkspace* workspace = nullptr);
+
 // W given by its diagonal blocks and its block columns, which the solver
 // asks for only where a contact's force is not zero (to form W r) or changes
 // (to update u; with the acceleration, also where a contact whose force
@@ -126,6 +134,15 @@ class ComplianceColumns {
   // W's block column of contact c: 3m x 3, column-major with leading
   // dimension *stride; valid until the solve returns.
   virtual const double* Column(int c, Eigen::Index* stride) = 0;
+  // The same held in single precision, for a W whose sweeps are bound by
+  // reading it (half the bytes; the products are taken in double): the
+  // solver asks for this first, and for Column only when it gives nullptr
+  // (the default). A class that gives it returns nullptr from Column.
+  virtual const float* SingleColumn(int c, Eigen::Index* stride) {
+    (void)c;
+    (void)stride;
+    return nullptr;
+  }
   // u = W r + q (3m each); by default from the columns of the contacts
   // with a force.
   virtual void Displacements(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& r,

@@ -119,6 +119,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.contact_match.assign(cap, -1);
   d.solver.Reserve(cap);
   d.contact_w.setZero(3 * cap, 3 * cap);
+  d.contact_w_single.setZero(static_cast<Eigen::Index>(3 * cap) * (3 * cap));
   d.contact_q.setZero(3 * cap);
   d.contact_r.setZero(3 * cap);
   d.contact_u.setZero(3 * cap);

@@ -162,6 +162,7 @@ struct SimData {
   // projection passes' focused rounds (their changes and choices).
   ContactSolverWorkspace solver;
   Eigen::MatrixXd contact_w;           // 3 max x 3 max
+  Eigen::VectorXf contact_w_single;    // (3 max)^2: the main solve's W in single precision, 3m x 3m packed
   Eigen::VectorXd contact_q, contact_r, contact_u, contact_mu, correction;
   // The loads the coil put on the wall this step (main solve and passes):
   // the contact points (m) and the forces the coil received there (N). The

@@ -214,6 +214,7 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   cp.solver.focus_repeats = r.WholeNumber(contact, "focus_repeats", "case.contact", cp.solver.focus_repeats, 1, 100);
   cp.solver.focus_budget = r.Number(contact, "focus_budget", "case.contact", cp.solver.focus_budget);
   cp.pass_focus_rounds = r.WholeNumber(contact, "pass_focus_rounds", "case.contact", cp.pass_focus_rounds, 0, 100);
+  cp.single_precision_w = r.Bool(contact, "single_precision_w", "case.contact", cp.single_precision_w);
   const double max_iterations = r.Number(contact, "max_iterations", "case.contact", cp.solver.max_iterations);
   const double max_contacts = r.Number(contact, "max_contacts", "case.contact", cp.max_contacts);
   cp.projection_passes = r.WholeNumber(contact, "projection_passes", "case.contact", cp.projection_passes, 0, 100);

@@ -268,6 +268,60 @@ TEST(ContactSolver, AcceleratedSweepsFindAKnownAnswerInFewerSweeps) {
   EXPECT_LT(sweeps[1], 0.75 * sweeps[0]) << "plain " << sweeps[0] << ", accelerated " << sweeps[1];
 }
 
+// W held in single precision (the main solve's default): the known answer
+// on the taut wire (condition number about 4 10^2 in its normal part), to
+// within what single precision leaves of W, read only through its single
+// columns. Its answer, put in the double W, leaves a residual of the same
+// order, and agrees with the double solve.
+class SingleColumnsOnly : public ComplianceColumns {
+ public:
+  explicit SingleColumnsOnly(const Eigen::MatrixXf& w) : w_(w) {}
+  Eigen::Matrix3d Diagonal(int c) override { return w_.block<3, 3>(3 * c, 3 * c).cast<double>(); }
+  const double* Column(int, Eigen::Index*) override {
+    ADD_FAILURE() << "a double column asked for";
+    return nullptr;
+  }
+  const float* SingleColumn(int c, Eigen::Index* stride) override {
+    ++reads_;
+    *stride = w_.outerStride();
+    return w_.data() + 3 * c * w_.outerStride();
+  }
+  long reads() const { return reads_; }
+
+ private:
+  const Eigen::MatrixXf& w_;
+  long reads_ = 0;
+};
+
+TEST(ContactSolver, SinglePrecisionWFindsTheKnownAnswerWithinItsRoundOff) {
+  const int m = 36;
+  const KnownAnswer k = TautWireKnownAnswer(m, 0.3);
+  const Eigen::MatrixXf w_single = k.w.cast<float>();
+  const double relative = (w_single.cast<double>() - k.w).cwiseAbs().maxCoeff() / k.w.cwiseAbs().maxCoeff();
+  EXPECT_GT(relative, 1e-9);  // it is single precision
+  EXPECT_LT(relative, 1e-7);
+  ContactSolverParams params{1e-7, 20000};
+  Eigen::VectorXd r_double = Eigen::VectorXd::Zero(3 * m), u_double(3 * m);
+  ASSERT_EQ(SolveContacts(k.w, k.q, k.mu, params, r_double, u_double).status, ContactSolverStatus::kConverged);
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(3 * m), u(3 * m);
+  const ContactSolverStats s = SolveContacts(Eigen::Ref<const Eigen::MatrixXf>(w_single), k.q, k.mu, params, r, u);
+  ASSERT_EQ(s.status, ContactSolverStatus::kConverged);
+  EXPECT_LT((r - k.r).norm(), 1e-4 * k.r.norm());
+  EXPECT_LT((r - r_double).norm(), 1e-4 * k.r.norm());
+  const Eigen::VectorXd u_in_double = k.w * r + k.q;
+  EXPECT_LT((u - u_in_double).norm(), 1e-5 * k.u.norm());
+  EXPECT_LT(NaturalMapResidual(k.q, k.mu, r, u_in_double), 1e-5);
+  EXPECT_EQ(s.sticking, m / 3);
+  EXPECT_EQ(s.sliding, m / 3);
+  EXPECT_EQ(s.open, m / 3);
+  SingleColumnsOnly columns(w_single);
+  Eigen::VectorXd r_columns = Eigen::VectorXd::Zero(3 * m), u_columns(3 * m);
+  const ContactSolverStats by_columns = SolveContacts(columns, k.q, k.mu, params, r_columns, u_columns);
+  EXPECT_EQ(by_columns.iterations, s.iterations);  // the same sweeps
+  EXPECT_EQ((r_columns - r).norm(), 0.0);
+  EXPECT_GT(columns.reads(), 0);
+}
+
 // Counts the block columns the solver reads (each is a column update of u,
 // or a term of W r).
 class ColumnReads : public ComplianceColumns {

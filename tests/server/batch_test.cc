@@ -84,16 +84,19 @@ TEST(CaseFile, TheSolversAccelerationIsOffUnlessTheCaseTurnsItOn) {
 }
 
 // The focused rounds are on by default in the main solve (ContactParams: 8
-// rounds), off in the projection passes, and a case can set either.
-TEST(CaseFile, TheFocusedRoundsHaveTheirDefaultsUnlessTheCaseSetsThem) {
+// rounds), off in the projection passes, and a case can set either; so is
+// the main solve's W in single precision.
+TEST(CaseFile, TheSolverSettingsHaveTheirDefaultsUnlessTheCaseSetsThem) {
   Case c;
   std::string error;
   ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
   EXPECT_EQ(c.model.contact.solver.focus_rounds, 8);
   EXPECT_EQ(c.model.contact.pass_focus_rounds, 0);
+  EXPECT_TRUE(c.model.contact.single_precision_w);
   const json set = FreeCase().patch(json::parse(
-      R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": 0, "focus_size": 20, "focus_repeats": 2, "focus_budget": 4, "pass_focus_rounds": 8}}])"));
+      R"([{"op": "add", "path": "/contact", "value": {"focus_rounds": 0, "focus_size": 20, "focus_repeats": 2, "focus_budget": 4, "pass_focus_rounds": 8, "single_precision_w": false}}])"));
   ASSERT_TRUE(ParseCase(set, ".", &c, &error)) << error;
+  EXPECT_FALSE(c.model.contact.single_precision_w);
   EXPECT_EQ(c.model.contact.solver.focus_rounds, 0);
   EXPECT_EQ(c.model.contact.pass_focus_rounds, 8);
   EXPECT_EQ(c.model.contact.solver.focus_size, 20);
@@ -129,6 +132,7 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": -1}}])", "pass_focus_rounds"},
       {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": 101}}])", "pass_focus_rounds"},
       {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": 1.5}}])", "pass_focus_rounds"},
+      {R"([{"op": "add", "path": "/contact", "value": {"single_precision_w": 1}}])", "single_precision_w"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
