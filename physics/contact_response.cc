@@ -428,7 +428,15 @@ void ContactResponse(const SimModel& model, SimData* data) {
   const double length_scale = cm.spec.primary_diameter_m;
   if (!(compliance_scale > 0.0 && std::isfinite(compliance_scale))) return;  // nothing can move (held_point, collision.cc)
   const double force_scale = length_scale / compliance_scale;
-  if (!by_parts) w /= compliance_scale;
+  // The sweeps on W in single precision (ContactParams::single_precision_w),
+  // packed 3m x 3m, scaled as it is converted (one pass over W).
+  const bool single = !by_parts && model.contact.single_precision_w;
+  Eigen::Map<Eigen::MatrixXf> w_single(d.contact_w_single.data(), single ? 3 * m : 0, single ? 3 * m : 0);
+  if (single) {
+    w_single = (w / compliance_scale).cast<float>();
+  } else if (!by_parts) {
+    w /= compliance_scale;
+  }
   q /= length_scale;
   auto r = d.contact_r.head(3 * m);
   auto u = d.contact_u.head(3 * m);
@@ -442,11 +450,6 @@ void ContactResponse(const SimModel& model, SimData* data) {
     r[3 * a] = std::max(r[3 * a], 0.0);
     r.segment<3>(3 * a) = ProjectOntoCone(r.segment<3>(3 * a), mu[a]);
   }
-  // The sweeps on W in single precision (ContactParams::single_precision_w),
-  // packed 3m x 3m.
-  const bool single = !by_parts && model.contact.single_precision_w;
-  Eigen::Map<Eigen::MatrixXf> w_single(d.contact_w_single.data(), single ? 3 * m : 0, single ? 3 * m : 0);
-  if (single) w_single = w.cast<float>();
   const double compliance_s = clock.Lap();
   const ContactSolverStats solve = by_parts ? SolveContacts(*columns, q, mu, model.contact.solver, r, u, &d.solver)
                                    : single ? SolveContacts(w_single, q, mu, model.contact.solver, r, u, &d.solver)
