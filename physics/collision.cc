@@ -286,6 +286,15 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
         // Their bounds were taken where they were gathered: less the shift.
         near = NearestWall(wall, Candidates(recorded, recorded_bounds, d.wall_candidate_count[k], shift), p0, q0,
                            radius, kept_reach);
+        // In a pass, a segment whose axis reaches the undeformed wall (pressed
+        // into the compliant wall, or thrown through it) may lie deeper than
+        // what the list still reaches, where its samples are not trusted: it
+        // is measured afresh, as deep as it can be (below). A pass took the
+        // shallower sample and left such a segment out at 7 um of overlap in
+        // the five-coil embolization (DetectCollisions.APassMeasuresASegmentDeepInTheIndentedWall).
+        if (mode == CandidateMode::kReuse && near.found && near.gap_m <= -radius) reuse = false;
+      }
+      if (reuse) {
         d.wall_clearance_m[k] = near.found ? std::min(near.gap_m, kept_reach - radius) : kept_reach - radius;
       } else {
         if (sunk < 0.0) sunk = WallIndentationBound(model, d, p0, q0);

@@ -342,6 +342,51 @@ TEST(DetectCollisions, APassFindsASegmentThrownFarBehindTheWall) {
   EXPECT_NEAR(-deepest, survey.max_wall_penetration_m, 0.1e-3);
 }
 
+// A projection pass on a segment pressed deep into the compliant wall: the
+// wall indented 0.35 mm by a load, segment 0's candidates recorded by the
+// main detection 0.1 mm inside the lumen, then the coil moved 0.4 mm out,
+// its tip node 0.3 mm behind the undeformed wall. What the recorded list
+// still reaches (its reach less the 0.4 mm the segment moved) is enough
+// for a segment near the wall but not for the depth of this one's axis,
+// whose samples there are not trusted: the pass must measure it afresh.
+// Before, it took the recorded list, found only a shallower sample, and
+// left the segment out (the five-coil embolization's third coil: 7 um of
+// overlap that the survey saw and the step did not).
+TEST(DetectCollisions, APassMeasuresASegmentDeepInTheIndentedWall) {
+  SimModel model;
+  SimData data;
+  ASSERT_NO_FATAL_FAILURE(FreeStraightCoilInSphere(&model, &data));
+  CoilData& c = data.coils[0];
+  const Vec3 towards_lumen(-1.0, 0.0, 0.0);  // the wall's normal at (3 mm, 0, 0)
+  data.wall_load_point_m = {Vec3(3.2e-3, 0.0, 0.0)};
+  data.wall_load_force_n = {6.0 * towards_lumen};
+  data.previous_wall_load_point_m = data.wall_load_point_m;
+  data.previous_wall_load_force_n = data.wall_load_force_n;
+  const double indentation = WallIndentation(model, data, Vec3(3.3e-3, 0.0, 0.0), towards_lumen);
+  ASSERT_GT(indentation, 0.3e-3);
+  ASSERT_LT(indentation, 0.4e-3);
+  for (int i = 0; i <= 10; ++i) c.pose.x_m[i] = Vec3(2.9e-3 - 0.5e-3 * i, 0.0, 0.0);
+  data.last_good = c;
+  DetectCollisions(model, c.pose, model.contact.alarm_distance_m, &data);  // records segment 0's candidates
+  ASSERT_GT(data.wall_candidate_reach_m[0], 0.5e-3);
+  for (int i = 0; i <= 10; ++i) c.pose.x_m[i] += Vec3(0.4e-3, 0.0, 0.0);
+  data.last_good = c;  // the pass's pose is the step's start: nothing travelled since
+  const double radius = 0.5 * model.coils[0].spec.primary_diameter_m;
+  const double kept_reach = data.wall_candidate_reach_m[0] - 0.4e-3;
+  ASSERT_GT(kept_reach, radius + model.contact.projection_tolerance_m);  // the list is reusable as far as it goes
+  ASSERT_LT(kept_reach, 0.3e-3);                                          // but not 0.3 mm behind the wall
+  DetectCollisions(model, c.pose, model.contact.projection_tolerance_m, &data, CandidateMode::kReuse);
+  double deepest = std::numeric_limits<double>::infinity();
+  for (const Contact& k : data.contacts) {
+    if (k.kind == ContactKind::kWall && k.element == 0) deepest = std::min(deepest, k.gap_m);
+  }
+  const PenetrationSurvey survey = SurveyPenetration(model, &data);
+  EXPECT_EQ(survey.worst_wall_element, 0);
+  EXPECT_GT(survey.max_wall_penetration_m, 20e-6);  // 0.3 mm + d/2 behind the undeformed wall, less the indentation
+  ASSERT_TRUE(std::isfinite(deepest)) << "segment 0 left out";
+  EXPECT_NEAR(-deepest, survey.max_wall_penetration_m, 1e-6);
+}
+
 // The independent survey, for a coil whose tip segment lies wholly behind
 // the wall, 0.6 to 1.1 mm (farther than the survey's first query reaches,
 // and than a triangle's size beyond it: no triangle is near it). The next
