@@ -774,6 +774,81 @@ Fourteenth day (the projection passes' sweeps without focused rounds; every traj
   detection, 1.05 of compliance, 1.09 of solve and 1.34 of passes. Four stages of about a millisecond
   each: meeting 4 ms everywhere needs each of them smaller, not one.
 
+Fifteenth day (W in fewer products; the main solve's sweeps on W in single precision; a pass's missed
+deep segment; every trajectory changes):
+
+- **A profile at 90 mm** (`perf` on `coilsim_step_profile server/cases/sphere-3d.json 90 3000 10`): forming
+  W (`ContactSpaceCompliance::ComputeK<3>`, 15.1 % of the samples, and `<1>` for the passes, 2.7 %) was the
+  largest function. Skipping the carrying of the rows along the chain (wrong answers, time only) took
+  `BM_ContactCompliance` from 120 to 54 us at 50 contacts and from 1048 to 604 us at 200: carrying was
+  about half of it, one K x 6 by 6 x 6 product per contact row per node.
+- **The carried rows in groups.** The rows that reached a node `base` stay as they were there while one
+  6 x 6 product P = (-G_base) ... (-G_{j-1}) follows the sweep, and a pair is taken as Z_a(base) (P C_jj
+  r^T); all rows are rebased (Z <- Z P) when carrying the newer rows one by one has cost half a rebase
+  (of 1/8, 1/4, 1/2 and 1, the fastest), and a grouped row that takes a new entry is rebased alone. The
+  same products, grouped differently.
+- **A segment's two nodes as one load.** A contact's entries at nodes j and j + 1 meet the rows carried
+  to j as C_jj r_j^T + C_{j,j+1} r_{j+1}^T (C_{j,j+1} = -G_j C_{j+1,j+1}), and the entries at j meet the
+  second one directly: half the pair products. Tried on the seventh day and not kept, when carrying was
+  most of the time; now it pays.
+- **Same states** (a tool deploying sphere-3d and timing `Compute` alone at each state, k = 3, median of
+  200 calls in turn): at 52 / 95 / 109 contacts, carried per node 103 / 340 / 455 us, grouped 54 / 182 /
+  229 us, grouped with the joint loads 47 / 143 / 178 us. W matched the one formed by block columns (an
+  independent path: a chain solve per contact) to 6.5e-16 of its norm on those states. A new test checks
+  W against the dense inverse on a 180-node chain like the coil's (each element's stiffness of rank 6, a
+  light mass: C couples far contacts by 0.3 to 0.9 of their diagonals, where the random chains of the
+  other tests decay), 100 contacts, self-contacts, a held run: each block within 1.5e-12 of its
+  diagonals; breaking any of the new branches (the rebased row, the joint load, the pairs at j, the
+  partner rule) fails it.
+- **The main solve's sweeps on W in single precision** (`contact.single_precision_w`, default on; the
+  products in double; W by parts stays double). W is 3m x 3m: 1.1 MB of doubles at 125 contacts, more
+  than the core's cache, and each sweep reads it whole. Converted (and scaled, the pass that scaled it
+  before) once per solve. Same states (the response run from one restored state, 15 times each way in
+  turn, minimum), 113 to 125 contacts: solve 505 -> 413, 617 -> 522, 552 -> 456 us, the conversion about
+  what the scaling cost; forces within 1.7e-6 to 4e-6 of the double solve's (the tolerance is 1e-3 of a
+  wire diameter). Tested on the taut wire's known answer (within 1e-4 of it, its residual in the double W
+  below 1e-5, the same sweeps read only single columns) and in `ComplianceByParts` (the step within 1 nm
+  of the double one's). The gain is a sweep's reading of W; its local solves are the rest.
+- **Noise between whole runs.** The thirteen runs and the embolization beside them (two at a time), once
+  on 35cf7cf (W in double) and once on 0033946 with `single_precision_w` off, the same code path: the
+  trajectories were the same to the bit, and the pooled median 1.06 against 1.24 ms, the p99 7.90
+  against 9.81 ms (half an hour apart). A change smaller than that between two such pools says nothing;
+  the same-state figures above are the evidence for these changes.
+- **Found and fixed: a pass left out a segment deep in the indented wall.** In `make bench` on 0033946
+  the survey found 7.0 um of wall overlap in one step of the embolization's third coil (element 55, at
+  45 mm), where the step's passes ended at 0.8 um. Replayed to that step: the wall there was indented by
+  0.28 mm and the segment's axis lay 0.28 mm behind the undeformed wall. The pass reused the candidate
+  list that the main detection had recorded a step before, when the segment was 1 mm away: the list still
+  reached 0.13 mm, enough by the pass's test (radius plus the pass's gap), but the axis's deeper samples
+  were beyond it and not trusted, so the pass measured a shallower one (+2.9 um, no contact) and left
+  the segment out. A pass now measures afresh (as deep as the segment can be: the travel since the step
+  began and the wall's indentation) any segment whose axis reaches the undeformed wall
+  (`DetectCollisions.APassMeasuresASegmentDeepInTheIndentedWall`, which failed before: segment 0 left
+  out). It may be what the earlier sessions' survey / step disagreements in the embolization were (21 um
+  once in the second coil, not located then; README, known limits): those runs were not replayed. It
+  also changes the shipped
+  first-coil trajectory from step 4885 on, so `make bench` was run again on the fixed code (this edition).
+- **Two `make bench` runs the same evening.** On 0033946 (the three changes above, before the fix): the
+  thirteen first-coil runs' pooled median 1.09 ms and p99 5.58 ms (1.19 and 6.56 on the fourteenth day),
+  p99 per run 3.10 to 11.21 ms, nine runs below 4 ms; the shipped run 1.13 / 2.55 / 3.35 ms (median / p90
+  / p99); 2.4 % of the steps above 4 ms; `BM_ContactCompliance` 82 / 637 / 9367 us at 50 / 200 / 500
+  contacts. Its five-coil embolization had the 7 um step above, 84 steps taken again in sub-steps and
+  its last coil at 100 steps/s (574 solves at 500 sweeps there). On 797b60d (the fix; this edition): pooled
+  median 1.17 and p99 7.30 ms, p99 per run 3.21 to 12.83 ms (median of the runs 4.24), six runs below 4 ms
+  (x-1.5 3.9, y+1.5, y+3, y+6 and y-1.5 3.2 to 3.3, y-3 3.6), three within 4.4 ms (x+6, x-6, the shipped
+  one), four above 6.9 (y-6 6.9, x-3 9.4, x+1.5 11.6, x+3 12.8); the shipped run 1.42 / 3.17 / 4.40 ms on a slower spell (`BM_SphereStep`
+  at 3, 15 and 40 mm 25 to 40 % slower than in the first run); 3.8 % of the steps above 4 ms;
+  `BM_ContactCompliance` 58 / 444 / 6000 us (91.5 / 673 / 7032 on the fourteenth day, the by-columns
+  form on the same chain within 1 to 3 % at 50 and 200 contacts). The embolization: every coil within
+  1.0 um at every step by the survey, 61 steps taken again in sub-steps (all in the second coil), the last
+  coil at 243 steps/s, 78.9 s of step compute (67.8 on the fourteenth day, 125.1 in the first run).
+  Latency p50 1.18, p99 12.8 ms; segmentation 4.1 s. Which runs meet a hard episode moved with each
+  change; over the two runs and the pools the pooled median is 1.06 to 1.24 ms and the pooled p99 5.6 to
+  9.8 ms.
+- **The tail that is left** (this edition, steps above 4 ms, 3.8 % of the thirteen runs' steps): median
+  5.37 ms, with 152 contacts (75 between turns), 19 sweeps and 4 passes; stage medians 0.26 ms of free
+  motion, 0.88 of detection, 1.02 of compliance, 1.40 of solve, 1.66 of passes.
+
 What is left: at the median (about 60 contacts) the step is about 0.15 ms of free motion, 0.27 ms of
 main detection, 0.15 ms of compliance, 0.1 ms of solve and 0.31 ms of passes (ninth day, 50 mm, fast host).
 Detection, main and in the passes, is the largest part: about 9 fresh candidate lists a main detection
@@ -790,7 +865,12 @@ day) took the capped solves out of all thirteen trajectories; what is left of th
 210 contacts with a solve of 100 to 130 sweeps, passes of 3 to 5 ms, detection and compliance of 1 to 2.5 ms
 each: no single stage. Without the passes' focused rounds (fourteenth day) the pooled p99 of the thirteen
 runs is 6.6 ms and the steps above 4 ms take about a millisecond in each of detection, compliance, solve
-and passes. Next: passes without the bounce (they need detached coils that can be pushed
+and passes. The fifteenth day's W (grouped carrying and joint loads: `BM_ContactCompliance` 34 to 37 % less at
+50 and 200 contacts, 55 to 60 % less on the same states than carrying each row) and single-precision
+sweeps (15 to 18 % less solve on the same states) brought the pooled median to 1.1 to
+1.2 ms, but the pooled p99 of a run of the thirteen stays at 5.6 to 7.3 ms: two to four trajectories
+meet episodes of 150 to 210 contacts, half of them between turns, whose solves take 20 to 70 sweeps.
+Next: passes without the bounce (they need detached coils that can be pushed
 aside), and a solver whose work does not grow with the conditioning (a Newton method on the whole
 nonsmooth problem with the sweeps as its fallback); neither was started. The five-coil embolization
 needs detached coils that move."""

@@ -19,6 +19,20 @@ struct Chain {
   Eigen::MatrixXd dense;
 };
 
+// The dense matrix of a block-tridiagonal one.
+Eigen::MatrixXd DenseOf(const BlockTridiagonal& a) {
+  const int n = a.block_count();
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) {
+    dense.block<6, 6>(6 * i, 6 * i) = a.diag(i);
+    if (i + 1 < n) {
+      dense.block<6, 6>(6 * i, 6 * i + 6) = a.upper(i);
+      dense.block<6, 6>(6 * i + 6, 6 * i) = a.upper(i).transpose();
+    }
+  }
+  return dense;
+}
+
 // A random SPD block-tridiagonal matrix; node `held` (if >= 0) decoupled
 // with an identity row, as free_motion.cc sets a held node.
 Chain RandomChain(int n, int held, std::mt19937* rng) {
@@ -40,14 +54,7 @@ Chain RandomChain(int n, int held, std::mt19937* rng) {
     if (held > 0) c.a.upper(held - 1).setZero();
     if (held + 1 < n) c.a.upper(held).setZero();
   }
-  c.dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
-  for (int i = 0; i < n; ++i) {
-    c.dense.block<6, 6>(6 * i, 6 * i) = c.a.diag(i);
-    if (i + 1 < n) {
-      c.dense.block<6, 6>(6 * i, 6 * i + 6) = c.a.upper(i);
-      c.dense.block<6, 6>(6 * i + 6, 6 * i) = c.a.upper(i).transpose();
-    }
-  }
+  c.dense = DenseOf(c.a);
   return c;
 }
 
@@ -169,14 +176,7 @@ TEST(ContactSpaceCompliance, ReusedObjectHeldEndAndEdgeNodes) {
     c.a.upper(h - 1).setZero();
     if (h + 1 < n) c.a.upper(h).setZero();
   }
-  c.dense.setZero();
-  for (int i = 0; i < n; ++i) {
-    c.dense.block<6, 6>(6 * i, 6 * i) = c.a.diag(i);
-    if (i + 1 < n) {
-      c.dense.block<6, 6>(6 * i, 6 * i + 6) = c.a.upper(i);
-      c.dense.block<6, 6>(6 * i + 6, 6 * i) = c.a.upper(i).transpose();
-    }
-  }
+  c.dense = DenseOf(c.a);
   BlockTridiagonal a = c.a;
   ASSERT_TRUE(a.Factorize());
   const Eigen::MatrixXd inverse = c.dense.llt().solve(Eigen::MatrixXd::Identity(6 * n, 6 * n));
@@ -263,14 +263,7 @@ void CheckLongStiffChain(unsigned seed) {
     chain.upper(h - 1).setZero();
     chain.upper(h).setZero();
   }
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
-  for (int i = 0; i < n; ++i) {
-    dense.block<6, 6>(6 * i, 6 * i) = chain.diag(i);
-    if (i + 1 < n) {
-      dense.block<6, 6>(6 * i, 6 * i + 6) = chain.upper(i);
-      dense.block<6, 6>(6 * i + 6, 6 * i) = chain.upper(i).transpose();
-    }
-  }
+  const Eigen::MatrixXd dense = DenseOf(chain);
   ASSERT_TRUE(chain.Factorize());
   const Eigen::MatrixXd inverse = dense.llt().solve(Eigen::MatrixXd::Identity(6 * n, 6 * n));
   ASSERT_LT((dense * inverse - Eigen::MatrixXd::Identity(6 * n, 6 * n)).norm(), 1e-6);
