@@ -8,6 +8,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "tests/physics/dense_chain.h"
+
 namespace coilsim::physics {
 namespace {
 
@@ -18,20 +20,17 @@ TEST(BlockTridiagonal, SolvesLikeDenseCholesky) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   BlockTridiagonal a;
   a.Resize(n);
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
   for (int i = 0; i < n; ++i) {
     Mat6 g;
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c < 6; ++c) g(r, c) = u(rng);
     a.diag(i) = g * g.transpose() + 20.0 * Mat6::Identity();
-    dense.block<6, 6>(6 * i, 6 * i) = a.diag(i);
     if (i + 1 < n) {
       for (int r = 0; r < 6; ++r)
         for (int c = 0; c < 6; ++c) a.upper(i)(r, c) = u(rng);
-      dense.block<6, 6>(6 * i, 6 * i + 6) = a.upper(i);
-      dense.block<6, 6>(6 * i + 6, 6 * i) = a.upper(i).transpose();
     }
   }
+  const Eigen::MatrixXd dense = test_chain::DenseOf(a);
   Eigen::VectorXd b(6 * n);
   for (int i = 0; i < 6 * n; ++i) b[i] = u(rng);
   const Eigen::VectorXd expected = dense.llt().solve(b);
@@ -78,14 +77,7 @@ TEST(BlockTridiagonal, DecoupledRowsSolveLikeDense) {
     a.upper(i) = is_decoupled(i) || is_decoupled(i + 1) ? Mat6::Zero() : Mat6(random6());
   }
   for (int i : {1, 3, 7, 8}) a.upper(i) *= 0.05;
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
-  for (int i = 0; i < n; ++i) {
-    dense.block<6, 6>(6 * i, 6 * i) = a.diag(i);
-    if (i + 1 < n) {
-      dense.block<6, 6>(6 * i, 6 * i + 6) = a.upper(i);
-      dense.block<6, 6>(6 * i + 6, 6 * i) = a.upper(i).transpose();
-    }
-  }
+  const Eigen::MatrixXd dense = test_chain::DenseOf(a);
   ASSERT_TRUE(a.Factorize());
   const Eigen::MatrixXd inverse = dense.inverse();
 

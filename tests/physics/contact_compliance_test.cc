@@ -11,6 +11,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "tests/physics/dense_chain.h"
+
 namespace coilsim::physics {
 namespace {
 
@@ -19,19 +21,7 @@ struct Chain {
   Eigen::MatrixXd dense;
 };
 
-// The dense matrix of a block-tridiagonal one.
-Eigen::MatrixXd DenseOf(const BlockTridiagonal& a) {
-  const int n = a.block_count();
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(6 * n, 6 * n);
-  for (int i = 0; i < n; ++i) {
-    dense.block<6, 6>(6 * i, 6 * i) = a.diag(i);
-    if (i + 1 < n) {
-      dense.block<6, 6>(6 * i, 6 * i + 6) = a.upper(i);
-      dense.block<6, 6>(6 * i + 6, 6 * i) = a.upper(i).transpose();
-    }
-  }
-  return dense;
-}
+using test_chain::DenseOf;
 
 // A random SPD block-tridiagonal matrix; node `held` (if >= 0) decoupled
 // with an identity row, as free_motion.cc sets a held node.
