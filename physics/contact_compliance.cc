@@ -115,9 +115,10 @@ void ContactSpaceCompliance::ComputeK(const BlockTridiagonal& system, const std:
   // [based, active) are carried one by one and are current at `at`. When
   // what carrying the current slots one by one has cost since the last
   // rebase reaches half of what a rebase costs (one product per based
-  // slot), all slots are rebased at `at` (half: the fastest of 1/8, 1/4,
-  // 1/2 and 1 in BM_ContactCompliance). The same products as carrying each
-  // row along, grouped differently (equal to round-off).
+  // slot), all slots are rebased at `at` (1/8, 1/4, 1/2 and 1 measured in
+  // BM_ContactCompliance: 1/4 to 1 within the noise, 1/8 slower). The same
+  // products as carrying each row along, grouped differently (equal to
+  // round-off).
   int active = 0;  // slots in use: contacts with an entry at a node already passed
   int based = 0;
   int pending = 0;  // slot-nodes carried one by one since the last rebase

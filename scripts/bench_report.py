@@ -785,8 +785,8 @@ deep segment; every trajectory changes):
 - **The carried rows in groups.** The rows that reached a node `base` stay as they were there while one
   6 x 6 product P = (-G_base) ... (-G_{j-1}) follows the sweep, and a pair is taken as Z_a(base) (P C_jj
   r^T); all rows are rebased (Z <- Z P) when carrying the newer rows one by one has cost half a rebase
-  (of 1/8, 1/4, 1/2 and 1, the fastest), and a grouped row that takes a new entry is rebased alone. The
-  same products, grouped differently.
+  (1/8, 1/4, 1/2 and 1 measured: 1/4 to 1 within the noise, 1/8 slower), and a grouped row that takes a
+  new entry is rebased alone. The same products, grouped differently.
 - **A segment's two nodes as one load.** A contact's entries at nodes j and j + 1 meet the rows carried
   to j as C_jj r_j^T + C_{j,j+1} r_{j+1}^T (C_{j,j+1} = -G_j C_{j+1,j+1}), and the entries at j meet the
   second one directly: half the pair products. Tried on the seventh day and not kept, when carrying was
