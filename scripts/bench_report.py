@@ -867,8 +867,9 @@ each: no single stage. Without the passes' focused rounds (fourteenth day) the p
 runs is 6.6 ms and the steps above 4 ms take about a millisecond in each of detection, compliance, solve
 and passes. The fifteenth day's W (grouped carrying and joint loads: `BM_ContactCompliance` 34 to 37 % less at
 50 and 200 contacts, 55 to 60 % less on the same states than carrying each row) and single-precision
-sweeps (15 to 18 % less solve on the same states) brought the pooled median to 1.1 to
-1.2 ms, but the pooled p99 of a run of the thirteen stays at 5.6 to 7.3 ms: two to four trajectories
+sweeps (15 to 18 % less solve on the same states) leave whole runs within the noise: the pooled
+median 1.06 to 1.24 ms and the pooled p99 5.6 to 9.8 ms over four pools and bench runs, as wide as
+between two pools of the same trajectories. Two to four trajectories
 meet episodes of 150 to 210 contacts, half of them between turns, whose solves take 20 to 70 sweeps.
 Next: passes without the bounce (they need detached coils that can be pushed
 aside), and a solver whose work does not grow with the conditioning (a Newton method on the whole
