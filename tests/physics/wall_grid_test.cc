@@ -385,6 +385,12 @@ TEST(DetectCollisions, APassMeasuresASegmentDeepInTheIndentedWall) {
   EXPECT_GT(survey.max_wall_penetration_m, 20e-6);  // 0.3 mm + d/2 behind the undeformed wall, less the indentation
   ASSERT_TRUE(std::isfinite(deepest)) << "segment 0 left out";
   EXPECT_NEAR(-deepest, survey.max_wall_penetration_m, 1e-6);
+  // And as the geometry says: the tip node 0.3 mm beyond the 3 mm sphere,
+  // plus the wire's radius, less the wall's indentation there (the mesh's
+  // facets lie within a few micrometres of the sphere).
+  const Vec3 tip = c.pose.x_m[0];
+  const double expected = (tip.norm() - 3e-3) + radius - WallIndentation(model, data, tip, -tip.normalized());
+  EXPECT_NEAR(-deepest, expected, 5e-6);
 }
 
 // The independent survey, for a coil whose tip segment lies wholly behind
