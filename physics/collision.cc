@@ -149,7 +149,10 @@ WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidate
     const double phi = SignedWallDistance(wall, candidates, (1.0 - xi) * p + xi * q, &n);
     // Farther than the candidates reach, the nearest candidate need not be
     // the nearest wall point, nor its side right: not a trusted sample.
-    if (std::abs(phi) > reach) continue;
+    if (std::abs(phi) > reach) {
+      ++out.untrusted_samples;
+      continue;
+    }
     if (phi < deepest) {
       deepest = phi;
       out.xi = xi;
@@ -272,27 +275,33 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       // reach that deep for its deepest point to be measured.
       double sunk = -1.0;  // m, not yet computed
       bool reuse = false;
-      if (d.wall_candidate_reach_m[k] > 0.0 && d.wall_candidate_count[k] < slots) {
-        if (mode == CandidateMode::kReuse) {
-          reuse = kept_reach >= radius + std::max(max_gap_m, 0.0);
-        } else {
-          // The main detection needs every triangle that a contact within
-          // the alarm distance after the free motion could be with.
-          sunk = WallIndentationBound(model, d, p0, q0);
-          reuse = kept_reach >= radius + alarm + moved + sunk;
-        }
-      }
-      if (reuse) {
+      if (d.wall_candidate_reach_m[k] > 0.0 && d.wall_candidate_count[k] < slots && kept_reach > radius) {
         // Their bounds were taken where they were gathered: less the shift.
         near = NearestWall(wall, Candidates(recorded, recorded_bounds, d.wall_candidate_count[k], shift), p0, q0,
                            radius, kept_reach);
-        // In a pass, a segment whose axis reaches the undeformed wall (pressed
-        // into the compliant wall, or thrown through it) may lie deeper than
-        // what the list still reaches, where its samples are not trusted: it
-        // is measured afresh, as deep as it can be (below). A pass took the
-        // shallower sample and left such a segment out at 7 um of overlap in
-        // the five-coil embolization (DetectCollisions.APassMeasuresASegmentDeepInTheIndentedWall).
-        if (mode == CandidateMode::kReuse && near.found && near.gap_m <= -radius) reuse = false;
+        if (near.found && near.gap_m <= -radius && near.untrusted_samples > 0) {
+          // The axis reaches the undeformed wall (pressed into the compliant
+          // wall, or thrown through it) deeper than what the list still
+          // reaches, where its samples are not trusted: it is measured afresh,
+          // as deep as it can be (below). A pass that took the shallower
+          // samples left such a segment out at 7 um of overlap in the
+          // five-coil embolization (DetectCollisions.APassMeasuresASegmentDeepInTheIndentedWall).
+          reuse = false;
+        } else if (near.found && near.gap_m + radius <= kept_reach) {
+          // The nearest triangle (every sample's, where the axis reaches the
+          // wall) lies within what the list still holds whole: it is the
+          // nearest of the whole wall, the one a fresh list finds, however
+          // far the segment moved in its free motion.
+          reuse = true;
+        } else if (mode == CandidateMode::kReuse) {
+          reuse = kept_reach >= radius + std::max(max_gap_m, 0.0);
+        } else {
+          // Nothing within the list's reach: the main detection needs every
+          // triangle that a contact within the alarm distance after the free
+          // motion could be with.
+          sunk = WallIndentationBound(model, d, p0, q0);
+          reuse = kept_reach >= radius + alarm + moved + sunk;
+        }
       }
       if (reuse) {
         d.wall_clearance_m[k] = near.found ? std::min(near.gap_m, kept_reach - radius) : kept_reach - radius;
@@ -303,27 +312,27 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
         // inside the lumen: it cannot be deeper behind the wall than that (a
         // large correction threw a segment 0.76 mm through the wall in the
         // five-coil embolization). Such a query is not capped (a capped list
-        // misses triangles) and not recorded.
+        // misses triangles).
         double travel = moved;
         if (step_start != nullptr) {
           travel = std::max({travel, (pose.x_m[k] - step_start->x_m[k]).norm(),
                              (pose.x_m[k + 1] - step_start->x_m[k + 1]).norm()});
         }
         const bool deep = travel > moved;
-        // A recorded list reaches kCandidateSkinM farther, so that the next
-        // steps can take it while the segment moved less than that.
-        const bool record = mode == CandidateMode::kRecord && !deep;
-        const double reach = radius + alarm + travel + sunk + (record ? kCandidateSkinM : 0.0);
+        // The list reaches kCandidateSkinM farther, so that the next passes
+        // and steps can take it while the segment moved less than that; it is
+        // kept when it is whole (not capped), in a pass too.
+        const double reach = radius + alarm + travel + sunk + kCandidateSkinM;
         d.candidate_triangles.clear();
         d.candidate_bounds_m.clear();
         d.wall_query.CandidateTriangles(wall, p0, q0, reach, deep ? std::numeric_limits<int>::max() : slots,
                                         &d.candidate_triangles, &d.candidate_bounds_m);
         near = NearestWall(wall, Candidates(d.candidate_triangles, d.candidate_bounds_m), p0, q0, radius, reach);
+        const bool whole = static_cast<int>(d.candidate_triangles.size()) < slots;
         // A capped candidate list may miss nearer triangles: no bound then.
-        d.wall_clearance_m[k] = !deep && static_cast<int>(d.candidate_triangles.size()) >= slots
-                                    ? -std::numeric_limits<double>::infinity()
-                                    : (near.found ? std::min(near.gap_m, reach - radius) : reach - radius);
-        if (record) {
+        d.wall_clearance_m[k] = !deep && !whole ? -std::numeric_limits<double>::infinity()
+                                                : (near.found ? std::min(near.gap_m, reach - radius) : reach - radius);
+        if (whole) {
           d.wall_candidate_count[k] = static_cast<int>(d.candidate_triangles.size());
           std::copy(d.candidate_triangles.begin(), d.candidate_triangles.end(), recorded);
           std::copy(d.candidate_bounds_m.begin(), d.candidate_bounds_m.end(), recorded_bounds);

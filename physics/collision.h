@@ -39,6 +39,9 @@ struct WallProximity {
   double xi = 0.0;     // 1, where along the segment
   int triangle = -1;   // the nearest triangle
   Vec3 normal = Vec3::UnitZ();  // 1, unit, towards the lumen at the segment's point
+  // Where the axis reaches the wall, the samples along it that lay farther
+  // than the reach from every candidate (not trusted, left out of the gap).
+  int untrusted_samples = 0;
 };
 // The candidate triangles of a segment with a lower bound of each one's
 // distance to it (WallGrid::LowerBound), possibly taken where the segment
@@ -73,11 +76,13 @@ WallProximity NearestWall(const WallModel& wall, const std::vector<int>& candida
 // wherever they are still complete: the segment moved by D since they were
 // gathered within reach R, so every triangle within R - D of it is among them
 // (a candidate list that hit max_triangles_per_segment is never reused).
-// kRecord (the main detection) takes them while R - D covers d/2 + the alarm
-// distance + the free displacement + the wall's indentation, and otherwise
-// gathers them anew, a little farther than needed, and keeps them; kReuse
-// (a projection pass) takes them while R - D covers d/2 + max_gap_m, and
-// keeps nothing it gathers.
+// A list whose nearest triangle (and, where the axis reaches the wall, every
+// sample's) lies within R - D gives what a fresh list gives. Where it finds
+// nothing that near, kRecord (the main detection) still takes it while R - D
+// covers d/2 + the alarm distance + the free displacement + the wall's
+// indentation, and kReuse (a projection pass) while R - D covers d/2 +
+// max_gap_m. Otherwise the candidates are gathered anew, a little farther
+// than needed, and kept for the next passes and steps.
 enum class CandidateMode { kRecord, kReuse };
 void DetectCollisions(const SimModel& model, const CoilPose& reference, double max_gap_m, SimData* data,
                       CandidateMode mode = CandidateMode::kRecord);

@@ -233,10 +233,39 @@ TEST(WallGrid, LowerBoundNeverExceedsTheDistance) {
   EXPECT_LT(3 * left_by_both, left_by_sphere) << left_by_both << " against " << left_by_sphere;
 }
 
-// The main detection takes a segment's wall candidates again in later steps
-// while they still cover what it needs (a Verlet list): along a deployment
-// into a bumpy sphere, its contacts are those of a detection that gathers
-// every list afresh, step after step, and lists were in fact taken again.
+// Two detections' contacts, one by one (a contact at a node may be that of
+// either segment meeting there).
+void ExpectSameContacts(const SimData& kept, const SimData& fresh, int step, int* compared) {
+  ASSERT_EQ(kept.contacts.size(), fresh.contacts.size()) << "step " << step;
+  for (size_t i = 0; i < kept.contacts.size(); ++i) {
+    const Contact& a = kept.contacts[i];
+    const Contact& b = fresh.contacts[i];
+    ASSERT_EQ(a.kind, b.kind) << "step " << step;
+    EXPECT_NEAR(a.gap_m, b.gap_m, 1e-12) << "step " << step << " element " << a.element;
+    // A contact at a node is that of either segment meeting there (the
+    // detection keeps the deeper, and the two are equally deep to
+    // round-off): the same point either way.
+    if (a.element != b.element) {
+      ASSERT_EQ(std::abs(a.element - b.element), 1) << "step " << step;
+      const int node = std::max(a.element, b.element);
+      EXPECT_NEAR(a.element < node ? a.xi : 1.0 - a.xi, 1.0, 1e-9) << "step " << step << " node " << node;
+      EXPECT_NEAR(b.element < node ? b.xi : 1.0 - b.xi, 1.0, 1e-9) << "step " << step << " node " << node;
+    } else {
+      EXPECT_NEAR(a.xi, b.xi, 1e-9) << "step " << step << " element " << a.element;
+    }
+    EXPECT_LT((a.normal - b.normal).norm(), 1e-9) << "step " << step << " element " << a.element;
+    if (a.kind == ContactKind::kWall) ++*compared;
+  }
+}
+
+// Segments' wall candidates are taken again in later steps and passes while
+// they still cover what is needed (a Verlet list): along a deployment into a
+// bumpy sphere, the contacts of the main detection and of a projection pass
+// are those of a detection that gathers every list afresh, step after step.
+// Lists were in fact taken again, many of them because their nearest
+// triangle lay within what they still reach although they no longer reach
+// as far as a contact after the free motion could be (the rule before: such
+// a segment's list was gathered anew).
 TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   const int elements = 60;
   const SimModel model = CoilInWall(RestShapeKind::kThreeD, 30e-3, elements, 5e-3, BumpySphere(3e-3, 4, 0.01, 4));
@@ -251,7 +280,7 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   StepInput input;
   input.tip_pose = tip;
   input.push_speed_m_per_s = 30e-3;
-  int compared = 0, stale_lists = 0;
+  int compared = 0, compared_in_passes = 0, stale_lists = 0, taken_by_nearest = 0, taken_in_passes = 0;
   for (int step = 0; step < 900; ++step) {
     Step(model, input, &run);
     ASSERT_NE(run.stats.status, StepStatus::kNonFinite);
@@ -267,37 +296,56 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
     std::fill(fresh.wall_candidate_reach_m.begin(), fresh.wall_candidate_reach_m.end(), 0.0);
     std::fill(fresh.wall_clearance_m.begin(), fresh.wall_clearance_m.end(), -std::numeric_limits<double>::infinity());
     const CoilPose& start = run.last_good.pose;
+    const CoilPose& end = run.coils[0].pose;
+    const double radius = 0.5 * model.coils[0].spec.primary_diameter_m;
+    std::vector<double> kept_reach(elements, 0.0);
+    std::vector<bool> short_list(elements, false);
     for (int k = 0; k < elements; ++k) {
-      if (kept.wall_candidate_reach_m[k] > 0.0 &&
-          (kept.wall_candidate_x_m[2 * k] != start.x_m[k] || kept.wall_candidate_x_m[2 * k + 1] != start.x_m[k + 1])) {
+      if (kept.wall_candidate_reach_m[k] <= 0.0) continue;
+      if (kept.wall_candidate_x_m[2 * k] != start.x_m[k] || kept.wall_candidate_x_m[2 * k + 1] != start.x_m[k + 1]) {
         ++stale_lists;
       }
+      kept_reach[k] = kept.wall_candidate_reach_m[k] - std::max((start.x_m[k] - kept.wall_candidate_x_m[2 * k]).norm(),
+                                                                (start.x_m[k + 1] - kept.wall_candidate_x_m[2 * k + 1]).norm());
+      const double moved = std::max((end.x_m[k] - start.x_m[k]).norm(), (end.x_m[k + 1] - start.x_m[k + 1]).norm());
+      short_list[k] = kept_reach[k] < radius + model.contact.alarm_distance_m + moved +
+                                          WallIndentationBound(model, kept, start.x_m[k], start.x_m[k + 1]);
     }
+    std::vector<Vec3> gathered_at = kept.wall_candidate_x_m;
     DetectCollisions(model, start, model.contact.alarm_distance_m, &kept);
     DetectCollisions(model, start, model.contact.alarm_distance_m, &fresh);
-    ASSERT_EQ(kept.contacts.size(), fresh.contacts.size()) << "step " << step;
-    for (size_t i = 0; i < kept.contacts.size(); ++i) {
-      const Contact& a = kept.contacts[i];
-      const Contact& b = fresh.contacts[i];
-      ASSERT_EQ(a.kind, b.kind) << "step " << step;
-      EXPECT_NEAR(a.gap_m, b.gap_m, 1e-12) << "step " << step << " element " << a.element;
-      // A contact at a node is that of either segment meeting there (the
-      // detection keeps the deeper, and the two are equally deep to
-      // round-off): the same point either way.
-      if (a.element != b.element) {
-        ASSERT_EQ(std::abs(a.element - b.element), 1) << "step " << step;
-        const int node = std::max(a.element, b.element);
-        EXPECT_NEAR(a.element < node ? a.xi : 1.0 - a.xi, 1.0, 1e-9) << "step " << step << " node " << node;
-        EXPECT_NEAR(b.element < node ? b.xi : 1.0 - b.xi, 1.0, 1e-9) << "step " << step << " node " << node;
-      } else {
-        EXPECT_NEAR(a.xi, b.xi, 1e-9) << "step " << step << " element " << a.element;
+    for (int k = 0; k < elements; ++k) {
+      const bool taken_again = kept.wall_candidate_reach_m[k] > 0.0 && kept.wall_candidate_x_m[2 * k] == gathered_at[2 * k] &&
+                               kept.wall_candidate_x_m[2 * k + 1] == gathered_at[2 * k + 1] &&
+                               gathered_at[2 * k] != start.x_m[k];
+      if (taken_again && short_list[k]) ++taken_by_nearest;
+    }
+    ASSERT_NO_FATAL_FAILURE(ExpectSameContacts(kept, fresh, step, &compared));
+    // A projection pass on the step's end pose, from the lists as the main
+    // detection left them (and as each pass leaves them for the next).
+    std::fill(fresh.wall_candidate_reach_m.begin(), fresh.wall_candidate_reach_m.end(), 0.0);
+    std::fill(fresh.wall_clearance_m.begin(), fresh.wall_clearance_m.end(), -std::numeric_limits<double>::infinity());
+    for (int pass = 0; pass < 2; ++pass) {
+      gathered_at = kept.wall_candidate_x_m;
+      DetectCollisions(model, end, model.contact.projection_tolerance_m, &kept, CandidateMode::kReuse);
+      DetectCollisions(model, end, model.contact.projection_tolerance_m, &fresh, CandidateMode::kReuse);
+      ASSERT_NO_FATAL_FAILURE(ExpectSameContacts(kept, fresh, step, &compared_in_passes));
+      for (int k = 0; k < elements; ++k) {
+        if (kept.wall_candidate_reach_m[k] > 0.0 && kept.wall_candidate_x_m[2 * k] == gathered_at[2 * k] &&
+            gathered_at[2 * k] != end.x_m[k]) {
+          ++taken_in_passes;
+        }
       }
-      EXPECT_LT((a.normal - b.normal).norm(), 1e-9) << "step " << step << " element " << a.element;
-      if (a.kind == ContactKind::kWall) ++compared;
+      std::fill(fresh.wall_candidate_reach_m.begin(), fresh.wall_candidate_reach_m.end(), 0.0);
+      std::fill(fresh.wall_clearance_m.begin(), fresh.wall_clearance_m.end(), -std::numeric_limits<double>::infinity());
     }
   }
-  EXPECT_GT(compared, 300);
-  EXPECT_GT(stale_lists, 300);
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(compared_in_passes, 1000);
+  EXPECT_GT(stale_lists, 5000);
+  EXPECT_GT(taken_by_nearest, 500);
+  EXPECT_GT(taken_in_passes, 5000);
+
 }
 
 // A straight coil of 10 beams (5 mm) in the smooth 6 mm sphere (its wall
@@ -308,6 +356,94 @@ void FreeStraightCoilInSphere(SimModel* model, SimData* data) {
   std::string error;
   ASSERT_TRUE(MakeSimData(*model, CatheterPose{}, data, &error)) << error;
   for (auto& h : data->coils[0].held) h = 0;
+}
+
+// Lists taken again after moves of every size: a coil laid along an arc
+// parallel to the sphere's wall, 0 to 0.25 mm from it (its nodes on a circle
+// about the centre, in a random plane), its lists gathered there,
+// then moved by up to 0.15 mm (the next step's start) and by up to 0.4 mm more
+// (its free motion): the main detection from the kept lists finds the
+// contacts of one that gathers every list afresh, and so does a pass on the
+// moved pose. Many lists are taken again by their nearest triangle, where
+// they no longer reach as far as a contact after the free motion could be.
+TEST(DetectCollisions, ListsTakenAgainAfterRandomMovesGiveTheContactsOfFreshQueries) {
+  // A fine mesh (edges of about 55 um), so that a triangle near the moved
+  // segment can lie beyond what its list holds; lists long enough to hold
+  // every triangle within a fresh query's reach (a capped list is no
+  // reference).
+  SimModel model = CoilInWall(RestShapeKind::kStraight, 5e-3, 10, 6e-3, BumpySphere(3e-3, 6, 0.0, 1));
+  ASSERT_TRUE(model.wall);
+  model.contact.max_triangles_per_segment = 8192;
+  SimData kept, fresh;
+  std::string error;
+  ASSERT_TRUE(MakeSimData(model, CatheterPose{}, &kept, &error)) << error;
+  ASSERT_TRUE(MakeSimData(model, CatheterPose{}, &fresh, &error)) << error;
+  for (SimData* d : {&kept, &fresh}) {
+    for (auto& h : d->coils[0].held) h = 0;
+  }
+  const int elements = model.coils[0].element_count;
+  const double radius = 0.5 * model.coils[0].spec.primary_diameter_m;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto random_vector = [&](double length) {
+    Vec3 v;
+    do {
+      v = Vec3(unit(rng), unit(rng), unit(rng));
+    } while (v.squaredNorm() > 1.0);
+    return Vec3(length * v);
+  };
+  auto forget_lists = [&](SimData* d) {
+    std::fill(d->wall_candidate_reach_m.begin(), d->wall_candidate_reach_m.end(), 0.0);
+    std::fill(d->wall_clearance_m.begin(), d->wall_clearance_m.end(), -std::numeric_limits<double>::infinity());
+  };
+  int compared = 0, compared_in_passes = 0, taken_by_nearest = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    const Mat3 turn = Quat::UnitRandom().toRotationMatrix();  // Eigen's, from std::rand
+    const double rho = 3e-3 - radius - 0.25e-3 * (0.5 * unit(rng) + 0.5);  // m, the nodes from the centre
+    CoilPose gathered = kept.coils[0].pose;
+    for (int i = 0; i <= elements; ++i) {
+      const double angle = 0.5e-3 * i / rho;  // rad
+      gathered.x_m[i] = turn * Vec3(rho * std::cos(angle), rho * std::sin(angle), 0.0);
+    }
+    forget_lists(&kept);
+    kept.coils[0].pose = gathered;
+    kept.last_good.pose = gathered;
+    DetectCollisions(model, gathered, model.contact.alarm_distance_m, &kept);  // records the lists
+    CoilPose start = gathered, free = gathered;
+    const Vec3 step = random_vector(0.15e-3), motion = random_vector(0.4e-3);
+    for (int i = 0; i <= elements; ++i) {
+      start.x_m[i] += step + random_vector(20e-6);
+      free.x_m[i] = start.x_m[i] + motion + random_vector(20e-6);
+    }
+    std::vector<double> kept_reach(elements);
+    for (int k = 0; k < elements; ++k) {
+      kept_reach[k] = kept.wall_candidate_reach_m[k] - std::max((start.x_m[k] - gathered.x_m[k]).norm(),
+                                                                (start.x_m[k + 1] - gathered.x_m[k + 1]).norm());
+    }
+    for (SimData* d : {&kept, &fresh}) {
+      d->coils[0].pose = free;
+      d->last_good.pose = start;
+    }
+    forget_lists(&fresh);
+    DetectCollisions(model, start, model.contact.alarm_distance_m, &kept);
+    DetectCollisions(model, start, model.contact.alarm_distance_m, &fresh);
+    ASSERT_NO_FATAL_FAILURE(ExpectSameContacts(kept, fresh, trial, &compared));
+    for (int k = 0; k < elements; ++k) {
+      const double moved = std::max((free.x_m[k] - start.x_m[k]).norm(), (free.x_m[k + 1] - start.x_m[k + 1]).norm());
+      if (kept.wall_candidate_reach_m[k] > 0.0 && kept.wall_candidate_x_m[2 * k] == gathered.x_m[k] &&
+          kept_reach[k] < radius + model.contact.alarm_distance_m + moved) {
+        ++taken_by_nearest;
+      }
+    }
+    // A pass on the moved pose, from the lists the main detection left.
+    forget_lists(&fresh);
+    DetectCollisions(model, free, model.contact.projection_tolerance_m, &kept, CandidateMode::kReuse);
+    DetectCollisions(model, free, model.contact.projection_tolerance_m, &fresh, CandidateMode::kReuse);
+    ASSERT_NO_FATAL_FAILURE(ExpectSameContacts(kept, fresh, trial, &compared_in_passes));
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(compared_in_passes, 1000);
+  EXPECT_GT(taken_by_nearest, 500);
 }
 
 // A projection pass after a large correction: segment 0 has been thrown
