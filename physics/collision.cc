@@ -113,13 +113,20 @@ WallProximity NearestWall(const WallModel& wall, const WallCandidates& candidate
   const double* bound = candidates.bound_m;
   const double slack = candidates.slack_m;
   const WallGrid& grid = wall.grid();
+  if (candidates.seed >= 0) {
+    const Eigen::Vector3i& t = wall.mesh().triangles[candidates.seed];
+    best = ClosestSegmentTriangle(p, q, v[t[0]], v[t[1]], v[t[2]]);
+    nearest = best.distance;
+    out.triangle = candidates.seed;
+  }
   for (int i = 0; i < candidates.count; ++i) {
     if (bound[i] - slack >= nearest) break;  // in order of bound: no nearer one follows
     const int f = candidates.triangle[i];
+    if (f == candidates.seed) continue;
     // A bound taken elsewhere is looser by the slack: the one here first
     // (its plane part, then its sphere part: the larger of the two is what
     // LowerBound gives, so either one reaching the nearest distance decides).
-    if (i > 0 && slack > 0.0 &&
+    if ((i > 0 || candidates.seed >= 0) && slack > 0.0 &&
         (grid.PlaneBound(f, p, q) >= nearest ||
          grid.SphereBound(f, SquaredDistanceToSegment(grid.sphere_center(f), p, q)) >= nearest)) {
       continue;
@@ -277,8 +284,9 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       bool reuse = false;
       if (d.wall_candidate_reach_m[k] > 0.0 && d.wall_candidate_count[k] < slots && kept_reach > radius) {
         // Their bounds were taken where they were gathered: less the shift.
-        near = NearestWall(wall, Candidates(recorded, recorded_bounds, d.wall_candidate_count[k], shift), p0, q0,
-                           radius, kept_reach);
+        WallCandidates kept = Candidates(recorded, recorded_bounds, d.wall_candidate_count[k], shift);
+        kept.seed = d.wall_nearest_triangle[k];
+        near = NearestWall(wall, kept, p0, q0, radius, kept_reach);
         if (near.found && near.gap_m <= -radius && near.untrusted_samples > 0) {
           // The axis reaches the undeformed wall (pressed into the compliant
           // wall, or thrown through it) deeper than what the list still
@@ -343,6 +351,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       }
       d.wall_clearance_x_m[2 * k] = p0;
       d.wall_clearance_x_m[2 * k + 1] = q0;
+      d.wall_nearest_triangle[k] = near.triangle;
       if (!near.found) continue;
       Contact best;
       best.kind = ContactKind::kWall;

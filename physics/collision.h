@@ -54,6 +54,10 @@ struct WallCandidates {
   const double* bound_m = nullptr;  // m, per candidate
   int count = 0;
   double slack_m = 0.0;             // m
+  // A triangle measured first (the segment's nearest when last measured, -1:
+  // none): its distance, usually within micrometres of the nearest, lets the
+  // search skip the candidates that cannot come nearer from the start.
+  int seed = -1;
 };
 // `reach_m`: the candidates are all the triangles within this distance of
 // the segment (samples of the axis farther than it from every candidate are

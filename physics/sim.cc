@@ -141,6 +141,7 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   d.wall_candidate_x_m.assign(2 * static_cast<size_t>(cm.element_count), Vec3::Zero());
   d.wall_clearance_m.assign(cm.element_count, -std::numeric_limits<double>::infinity());
   d.wall_clearance_x_m.assign(2 * static_cast<size_t>(cm.element_count), Vec3::Zero());
+  d.wall_nearest_triangle.assign(cm.element_count, -1);
   d.segment_moved_m.assign(cm.element_count, 0.0);
   d.previous_contacts.clear();
   d.previous_contacts.reserve(cap);

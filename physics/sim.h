@@ -174,8 +174,8 @@ struct SimData {
   std::vector<Vec3> previous_wall_load_point_m;  // m, the last step's loads (how deep the wall still is)
   std::vector<Vec3> previous_wall_load_force_n;  // N
   double wall_indentation_max_m = 0.0;           // m, largest indentation at a load point this step
-  // The main detection's wall candidates, reused by the projection passes
-  // while still complete (collision.h): per segment, max_triangles_per_segment
+  // Each segment's wall candidates, taken again by later detections while
+  // still complete (collision.h): per segment, max_triangles_per_segment
   // slots, how many are used, the reach they were gathered with (m, 0: none
   // gathered), and the segment's ends where they were gathered
   // (wall_candidate_x_m[2k], [2k + 1], m); with each
@@ -192,6 +192,9 @@ struct SimData {
   // not examined again while that exceeds what a detection keeps.
   std::vector<double> wall_clearance_m;
   std::vector<Vec3> wall_clearance_x_m;
+  // Per segment, its nearest triangle when last measured (-1: none), the
+  // first one its next search measures.
+  std::vector<int> wall_nearest_triangle;
   // m, per segment of the active coil: the larger displacement of its two
   // nodes from the detection's reference pose (collision.cc, each detection).
   std::vector<double> segment_moved_m;

@@ -141,7 +141,7 @@ TEST(NearestWall, PruningFindsTheNearestCandidate) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double radius = 0.127e-3;
-  int checked = 0;
+  int checked = 0, seeded_by_nearest = 0;
   for (int trial = 0; trial < 300; ++trial) {
     Vec3 dir(unit(rng), unit(rng), unit(rng));
     if (dir.norm() < 1e-3) continue;
@@ -175,10 +175,25 @@ TEST(NearestWall, PruningFindsTheNearestCandidate) {
     stale.slack_m = std::max(dp.norm(), dq.norm());
     const WallProximity moved = NearestWall(*wall, stale, p + dp, q + dq, radius, reach - stale.slack_m);
     ASSERT_TRUE(moved.found);
-    EXPECT_NEAR(moved.gap_m + radius, BruteNearest(mesh, candidates, p + dp, q + dq), 1e-15) << "trial " << trial;
+    const double moved_brute = BruteNearest(mesh, candidates, p + dp, q + dq);
+    EXPECT_NEAR(moved.gap_m + radius, moved_brute, 1e-15) << "trial " << trial;
+    // Seeded with the nearest before the move, or with any triangle of the
+    // mesh (in the list or not, near or far): the same nearest.
+    for (const int seed : {near.triangle, static_cast<int>(rng() % mesh.triangles.size())}) {
+      stale.seed = seed;
+      const WallProximity seeded = NearestWall(*wall, stale, p + dp, q + dq, radius, reach - stale.slack_m);
+      ASSERT_TRUE(seeded.found);
+      const auto& s = mesh.triangles[seed];
+      const double seed_distance = ClosestSegmentTriangle(p + dp, q + dq, mesh.vertices_m[s[0]], mesh.vertices_m[s[1]],
+                                                          mesh.vertices_m[s[2]]).distance;
+      EXPECT_NEAR(seeded.gap_m + radius, std::min(moved_brute, seed_distance), 1e-15) << "trial " << trial;
+      EXPECT_LT((seeded.normal - moved.normal).norm(), 1e-9) << "trial " << trial;
+      if (seed == near.triangle) seeded_by_nearest += seeded.triangle == seed;
+    }
     ++checked;
   }
   EXPECT_GT(checked, 250);
+  EXPECT_GT(seeded_by_nearest, 100);  // the nearest before a 60 um move is often the nearest after it
 }
 
 // The plane-and-sphere bound never exceeds the distance it bounds (every
