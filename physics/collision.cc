@@ -395,11 +395,41 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   // coil's make up the rest where a gap kept exceeds the alarm distance.
   const int n_active = cm.element_count;
   const double grow_m = radius + std::max({0.5 * max_gap_m, max_gap_m - 0.5 * alarm, 0.0});
-  for (int k = 0; k < n_active; ++k) {
-    d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], grow_m + d.segment_moved_m[k], segment_free(k));
+  // A pass takes the main detection's pairs again when each segment's box
+  // lies within its box there (its nodes within D of where they were, grown
+  // by no more than that box's growth less D; a hidden segment hidden
+  // still): every pair whose boxes overlap now overlapped then. The detached
+  // coils' boxes do not move.
+  bool pairs_kept = mode == CandidateMode::kReuse && d.main_pairs_valid;
+  for (int k = 0; pairs_kept && k < n_active; ++k) {
+    const bool shown = segment_free(k);
+    if (!shown || d.main_pair_grow_m[k] < 0.0) {
+      pairs_kept = !shown && d.main_pair_grow_m[k] < 0.0;
+      continue;
+    }
+    const double shift = std::max((start.x_m[k] - d.main_pair_x_m[2 * k]).norm(),
+                                  (start.x_m[k + 1] - d.main_pair_x_m[2 * k + 1]).norm());
+    pairs_kept = shift + grow_m + d.segment_moved_m[k] <= d.main_pair_grow_m[k];  // false for a NaN
   }
-  d.pairs.clear();
-  d.broadphase.OverlappingPairs(&d.pairs);
+  if (pairs_kept) {
+    d.pairs.assign(d.main_pairs.begin(), d.main_pairs.end());  // within capacity: no allocation
+  } else {
+    for (int k = 0; k < n_active; ++k) {
+      d.broadphase.Set(k, start.x_m[k], start.x_m[k + 1], grow_m + d.segment_moved_m[k], segment_free(k));
+    }
+    d.pairs.clear();
+    d.broadphase.OverlappingPairs(&d.pairs);
+  }
+  if (mode == CandidateMode::kRecord) {
+    d.main_pairs.assign(d.pairs.begin(), d.pairs.end());
+    for (int k = 0; k < n_active; ++k) {
+      const bool shown = segment_free(k) && start.x_m[k].allFinite() && start.x_m[k + 1].allFinite();
+      d.main_pair_x_m[2 * k] = start.x_m[k];
+      d.main_pair_x_m[2 * k + 1] = start.x_m[k + 1];
+      d.main_pair_grow_m[k] = shown ? grow_m + d.segment_moved_m[k] : -1.0;
+    }
+    d.main_pairs_valid = true;
+  }
   for (const auto& [i, j] : d.pairs) {
     // i < j: i is the active coil's, j not its neighbour (SegmentBroadphase
     // forms no pair of two detached segments or of neighbours).

@@ -104,6 +104,11 @@ void LoadCoil(const SimModel& model, int index, SimData* data) {
   // Room for 64 overlapping boxes a segment, so that the broad phase's list
   // does not grow in a step (past that it still works, and allocates).
   d.pairs.reserve(64 * (static_cast<size_t>(segments) + d.obstacle_segments.size()) + 64);
+  d.main_pairs.clear();
+  d.main_pairs.reserve(d.pairs.capacity());
+  d.main_pair_x_m.assign(2 * static_cast<size_t>(segments), Vec3::Zero());
+  d.main_pair_grow_m.assign(segments, -1.0);
+  d.main_pairs_valid = false;
   const double radius = 0.5 * cm.spec.primary_diameter_m + 0.5 * model.contact.alarm_distance_m;
   for (size_t s = 0; s < d.obstacle_segments.size(); ++s) {
     const auto& [c, k] = d.obstacle_segments[s];

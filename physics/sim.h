@@ -148,6 +148,14 @@ struct SimData {
   std::vector<int> candidate_triangles;
   std::vector<double> candidate_bounds_m;  // m, a lower bound of each one's distance (WallGrid::LowerBound)
   std::vector<std::pair<int, int>> pairs;
+  // The main detection's broad-phase pairs, with each active segment's box
+  // there: its nodes (m, 2k and 2k + 1), how far it was grown (m, -1: the
+  // segment was hidden). A pass whose boxes all lie within those takes the
+  // pairs again (collision.cc); none are kept while `main_pairs_valid` is false.
+  std::vector<std::pair<int, int>> main_pairs;
+  std::vector<Vec3> main_pair_x_m;
+  std::vector<double> main_pair_grow_m;
+  bool main_pairs_valid = false;
   std::vector<std::pair<int, int>> obstacle_segments;  // (coil, element) of detached coils
   WallQuery wall_query;
   SegmentBroadphase broadphase;

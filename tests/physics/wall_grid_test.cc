@@ -296,6 +296,9 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   input.tip_pose = tip;
   input.push_speed_m_per_s = 30e-3;
   int compared = 0, compared_in_passes = 0, stale_lists = 0, taken_by_nearest = 0, taken_in_passes = 0;
+  int self_in_passes = 0, pairs_kept = 0, pairs_formed = 0;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int step = 0; step < 900; ++step) {
     Step(model, input, &run);
     ASSERT_NE(run.stats.status, StepStatus::kNonFinite);
@@ -340,11 +343,26 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
     // detection left them (and as each pass leaves them for the next).
     std::fill(fresh.wall_candidate_reach_m.begin(), fresh.wall_candidate_reach_m.end(), 0.0);
     std::fill(fresh.wall_clearance_m.begin(), fresh.wall_clearance_m.end(), -std::numeric_limits<double>::infinity());
+    fresh.main_pairs_valid = false;  // its passes run the broad phase
     for (int pass = 0; pass < 2; ++pass) {
       gathered_at = kept.wall_candidate_x_m;
-      DetectCollisions(model, end, model.contact.projection_tolerance_m, &kept, CandidateMode::kReuse);
-      DetectCollisions(model, end, model.contact.projection_tolerance_m, &fresh, CandidateMode::kReuse);
+      // The second pass on the end pose moved by up to 80 um a node: some
+      // segments' boxes then leave the main detection's.
+      CoilPose at = end;
+      if (pass == 1) {
+        for (Vec3& x : at.x_m) x += 80e-6 * 0.577 * Vec3(unit(rng), unit(rng), unit(rng));
+      }
+      kept.coils[0].pose = at;
+      fresh.coils[0].pose = at;
+      DetectCollisions(model, at, model.contact.projection_tolerance_m, &kept, CandidateMode::kReuse);
+      DetectCollisions(model, at, model.contact.projection_tolerance_m, &fresh, CandidateMode::kReuse);
       ASSERT_NO_FATAL_FAILURE(ExpectSameContacts(kept, fresh, step, &compared_in_passes));
+      for (const Contact& c : kept.contacts) self_in_passes += c.kind == ContactKind::kSelf;
+      if (kept.pairs == kept.main_pairs) {
+        pairs_kept += kept.pairs.size() > fresh.pairs.size();  // the main detection's, more than the pass needs
+      } else {
+        ++pairs_formed;
+      }
       for (int k = 0; k < elements; ++k) {
         if (kept.wall_candidate_reach_m[k] > 0.0 && kept.wall_candidate_x_m[2 * k] == gathered_at[2 * k] &&
             gathered_at[2 * k] != end.x_m[k]) {
@@ -360,7 +378,9 @@ TEST(DetectCollisions, ListsTakenAgainGiveTheContactsOfFreshQueries) {
   EXPECT_GT(stale_lists, 5000);
   EXPECT_GT(taken_by_nearest, 500);
   EXPECT_GT(taken_in_passes, 5000);
-
+  EXPECT_GT(self_in_passes, 200);
+  EXPECT_GT(pairs_kept, 200);
+  EXPECT_GT(pairs_formed, 100);
 }
 
 // A straight coil of 10 beams (5 mm) in the smooth 6 mm sphere (its wall
