@@ -849,31 +849,95 @@ deep segment; every trajectory changes):
   5.37 ms, with 152 contacts (75 between turns), 19 sweeps and 4 passes; stage medians 0.26 ms of free
   motion, 0.88 of detection, 1.02 of compliance, 1.40 of solve, 1.66 of passes.
 
-What is left: at the median (about 60 contacts) the step is about 0.15 ms of free motion, 0.27 ms of
-main detection, 0.15 ms of compliance, 0.1 ms of solve and 0.31 ms of passes (ninth day, 50 mm, fast host).
-Detection, main and in the passes, is the largest part: about 9 fresh candidate lists a main detection
-(segments pressed on the wall move hundreds of micrometres in their free motion), and a full pass of
-detection for each projection pass. The passes exist because the free motion carries the coil far from
-where the contacts leave it (fourth and eighth days): surfaces it moved apart are no contacts of the main
-solve, and get a frictionless normal correction when the correction brings them back. Carrying the contact
-forces into the free motion removes most passes but, measured, costs more in the solve than it saves; so
-does keeping a loaded segment's wall contact (seventh day), and so does a wider band for the passes'
-contacts (fourth and eighth days). The p99 was set by dense episodes of some trajectories (tenth day): 110
-to 190 contacts with a near-singular normal problem, where the sweeps ran to their cap, from warm starts
-that the flickering contact set and the passes' bounce spoil (eleventh day). The focused rounds (twelfth
-day) took the capped solves out of all thirteen trajectories; what is left of the tail is steps of 140 to
-210 contacts with a solve of 100 to 130 sweeps, passes of 3 to 5 ms, detection and compliance of 1 to 2.5 ms
-each: no single stage. Without the passes' focused rounds (fourteenth day) the pooled p99 of the thirteen
-runs is 6.6 ms and the steps above 4 ms take about a millisecond in each of detection, compliance, solve
-and passes. The fifteenth day's W (grouped carrying and joint loads: `BM_ContactCompliance` 34 to 37 % less at
-50 and 200 contacts, 55 to 60 % less on the same states than carrying each row) and single-precision
-sweeps (15 to 18 % less solve on the same states) leave whole runs within the noise: the pooled
-median 1.06 to 1.24 ms and the pooled p99 5.6 to 9.8 ms over four pools and bench runs, as wide as
-between two pools of the same trajectories. Two to four trajectories
-meet episodes of 150 to 210 contacts, half of them between turns, whose solves take 20 to 70 sweeps.
-Next: passes without the bounce (they need detached coils that can be pushed
-aside), and a solver whose work does not grow with the conditioning (a Newton method on the whole
-nonsmooth problem with the sweeps as its fallback); neither was started. The five-coil embolization
+Sixteenth day (wall candidate lists taken again by their nearest triangle; the search seeded with the last
+nearest; the passes' broad phase taken from the main detection's):
+
+- **A profile at 54 mm** (`perf record --call-graph dwarf` on `coilsim_step_profile server/cases/sphere-3d.json
+  50 1500`, the samples under each call site of the step): detection was 51 % of the step's samples, the
+  main detection 28 % and the passes' 24 %. Gathering candidate lists afresh (the grid query, the sort by
+  bound, the wall's indentation bound for their reach) was 17 points of the main detection's. The main
+  detection gathered a list anew wherever it no longer reached as far as a contact after the free motion
+  could be (radius + alarm + the segment's free displacement + the indentation): about 9 a step, the
+  segments pressed on the wall, which the free motion carries hundreds of micrometres. A pass gathered
+  one for every segment whose axis reached the undeformed wall (pressed into the compliant wall; about
+  2.5 a pass), uncapped and not kept, so each pass gathered them again.
+- **A list is taken again where its nearest triangle lies within what it still holds** (107b91e). The
+  contact is the nearest triangle's at the step's start, however far the free motion carries the segment:
+  if that triangle lies within R - D (the list's reach less how far the segment moved since it was
+  gathered) it is the nearest of the whole wall. Where the axis reaches the wall, every sample along it
+  must be within R - D of a candidate too (`WallProximity::untrusted_samples`, counted by `NearestWall`);
+  otherwise the list is gathered anew, as before. The passes keep the lists they gather (a little farther
+  than needed, as the main detection's), so the next pass and the next step take them again. Checked
+  over the whole shipped deployment: every list taken again (2.2 million) gave the gap and the point of a
+  fresh uncapped query reaching 1 mm farther, to the bit. Tests: the deployment test now compares the
+  passes too, and a new one moves a coil laid along the wall of a fine sphere (55 um edges) by random
+  steps and free motions (500 trials, about 1000 lists taken again by their nearest triangle): widening the
+  rule by 0.1 mm, or dropping the free displacement from the rule for a list that finds nothing near,
+  fails it. Same state, 54 mm (minimum of four runs in turn): detection 0.324 -> 0.166 ms a step, the
+  step's stages 1.07 -> 0.91 ms. The trajectory is not the same to the bit (from step 1375 of the shipped
+  run, 1e-11 m in the survey): the passes' lists now reach as far as the main detection's, so some
+  samples deep in the wall are trusted where they were not.
+- **The search starts from the last nearest triangle** (85ebc32, `WallCandidates::seed`): measured
+  first, it gives a near bound from the start, which rules out most candidates by their plane or sphere
+  bound. Same state, 54 mm: detection 0.154 -> 0.121 ms, passes 0.370 -> 0.330 ms; 88 mm: the stages 1.94
+  -> 1.85 ms. The shipped trajectory is the same to the bit.
+- **The passes take the main detection's broad-phase pairs** (13d7aae) while each segment's box lies
+  within its box there (its nodes within D of where they were, grown by no more than that box's growth
+  less D): boxes that overlap now overlapped then, and the exact tests keep the same pairs. Same state:
+  passes 0.327 -> 0.277 ms at 54 mm and 0.476 -> 0.425 ms at 88 mm; the same trajectory to the bit. The
+  test moves the pass's pose by up to 80 um a node, so that both ways are taken (about 700 times each),
+  against a detection that always runs the broad phase; widening the containment by 40 um fails it.
+- **Why there are three passes a step** (54 mm, counted): after the main correction about 15 contacts
+  overlap by more than the tolerance (13.6 with the wall, 1.8 between turns), 11.4 of them on segments
+  that were no contact of the main solve, worst 116 um (median), against 18 um among the main solve's
+  own contacts. The passes then take the worst overlap from 93 um (median) to 24, 2.1 and 0.3 um.
+- **Tried and not kept:** a pass aiming 0.5 or 0.9 of the tolerance clear of contact (3.26 -> 3.33 and
+  3.99 passes a step); the passes' normal problem solved exactly by block principal pivoting (Judice and
+  Pires) in place of its 28 sweeps (20 contacts a pass): 3.22 passes and 4 % less pass time, within the
+  noise; every wall contact within the alarm distance at the step's start kept in the main solve whatever
+  the free motion: 3.26 -> 1.27 passes but 56 -> 97 contacts and a solve of 0.07 -> 0.42 ms, the step 1.06
+  -> 1.28 ms; a bound on every candidate but the nearest, to skip the search when the seed is still the
+  nearest (18 % of the searches): about 1 % of the step.
+- **A pool before the bench** (the first change alone, the thirteen runs and the embolization beside
+  them, two at a time): pooled median 0.95 ms, p99 4.82 ms, ten of the thirteen runs below 4 ms; the
+  steps above 4 ms 1.7 % (3.8 % on the fifteenth day), their median 5.1 ms at 152 contacts (74 between
+  turns), 43 sweeps and 3 passes, stage medians 0.24 ms of free motion, 0.39 of detection, 0.70 of
+  compliance, 2.64 of solve and 1.32 of passes: the detection is out of the tail; the solve is most of it.
+- **`make bench` on 13d7aae** (this edition): the shipped first-coil run 0.73 / 2.16 / 2.92 ms (median /
+  p90 / p99; 1.42 / 3.17 / 4.40 on the fifteenth day), a real-time factor of 0.98 at h = 1 ms; the
+  thirteen runs pooled median 0.89 ms and p99 5.54 ms (1.17 and 7.30), p99 per run 2.53 to 11.91 ms
+  (median of the runs 2.97), ten runs below 4 ms, three above (y-3 6.9, x+3 10.0, y-6 11.9), the
+  medians per run 0.72 to 1.11 ms (eleven at or below 1 ms). The steps above 4 ms are 2.1 % of the
+  steps (3.8 %), 99.7 % of them in those three runs near the end of the deployment (97 mm, median):
+  median 5.44 ms at 149 contacts (68 between turns), 36 sweeps and 3 passes, stage medians 0.27 ms of
+  free motion, 0.40 of detection, 1.03 of compliance, 2.43 of solve and 1.33 of passes. The five-coil
+  embolization: every coil within 1.0 um at every step by the survey, 16 steps taken again in
+  sub-steps (61), the last coil at 187 steps/s (243; another trajectory, 370 contacts at the median
+  against 262), 77.5 s of step compute (78.9). `BM_SphereStep` at 40 mm 0.90 -> 0.58 ms;
+  `BM_ContactCompliance` 58 / 472 / 3461 us at 50 / 200 / 500 contacts (unchanged code; the 500 figure
+  was 6000 on the fifteenth day, the host's cache or spell). Latency p50 1.16, p99 13.5 ms; segmentation
+  4.1 s.
+
+What is left: at the median (about 56 contacts, 54 mm, the same state) the step is about 0.14 ms of free
+motion, 0.12 ms of main detection, 0.12 ms of compliance, 0.06 ms of solve and 0.28 ms of passes
+(sixteenth day): the passes, about three a step, each a detection and a normal solve of about 0.03 ms,
+are the largest part. They exist because the free motion carries the coil far from where the contacts
+leave it (fourth and eighth days): surfaces it moved apart are no contacts of the main solve (11 of the
+15 overlaps after the main correction, sixteenth day), and get a frictionless normal correction when the
+correction brings them back. Carrying the contact forces into the free motion removes most passes but,
+measured, costs more in the solve than it saves; so does keeping a loaded segment's wall contact
+(seventh day) or every wall contact within the alarm distance (sixteenth day), and so does a wider band
+for the passes' contacts (fourth and eighth days). The p99 was set by dense episodes of some
+trajectories (tenth day): 110 to 190 contacts with a near-singular normal problem, where the sweeps ran
+to their cap, from warm starts that the flickering contact set and the passes' bounce spoil (eleventh
+day). The focused rounds (twelfth day) took the capped solves out of all thirteen trajectories; the
+fifteenth day's W and single-precision sweeps made compliance and solve cheaper on the same states, and
+the sixteenth day's candidate lists took the detection out of the tail. What is left of it is three of
+the thirteen trajectories near the end of the deployment: about 150 contacts, half of them between
+turns, a solve of 30 to 70 sweeps (2.4 ms at the median of those steps), a millisecond of compliance and
+1.3 ms of passes. Next: a solver whose work does not grow with the conditioning (a Newton method on the
+whole nonsmooth problem with the sweeps as its fallback), and passes without the bounce (they need
+detached coils that can be pushed aside); neither was started. The five-coil embolization
 needs detached coils that move."""
 
 
