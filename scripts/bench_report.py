@@ -916,7 +916,9 @@ nearest; the passes' broad phase taken from the main detection's):
   against 262), 77.5 s of step compute (78.9). `BM_SphereStep` at 40 mm 0.90 -> 0.58 ms;
   `BM_ContactCompliance` 58 / 472 / 3461 us at 50 / 200 / 500 contacts (unchanged code; the 500 figure
   was 6000 on the fifteenth day, the host's cache or spell). Latency p50 1.16, p99 13.5 ms; segmentation
-  4.1 s.
+  4.1 s. A pool of the same binary after the bench (the same trajectories, two at a time): pooled median
+  0.99 and p99 5.80 ms, the shipped run 0.75 / 3.29 ms, nine runs below 4 ms (x-3 at 4.25), the medians
+  per run 0.75 to 1.22 ms: the spread of one host between two runs of the same work.
 
 What is left: at the median (about 56 contacts, 54 mm, the same state) the step is about 0.14 ms of free
 motion, 0.12 ms of main detection, 0.12 ms of compliance, 0.06 ms of solve and 0.28 ms of passes
