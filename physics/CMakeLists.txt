@@ -18,6 +18,7 @@ add_library(coilsim_physics STATIC
   wall.cc
   wall_grid.cc
   segment_broadphase.cc
+  wall_proximity.cc
   collision.cc
   contact_compliance.cc
   contact_response.cc

@@ -24,6 +24,7 @@ coilsim_physics_test(wall_contact_test)
 coilsim_physics_test(wall_grid_test)
 find_package(fcl REQUIRED)
 target_link_libraries(wall_grid_test PRIVATE fcl)
+coilsim_physics_test(detect_collisions_test)
 coilsim_physics_test(line_contact_test)
 # Interposes malloc to count the step's heap allocations: a binary of its own.
 coilsim_physics_test(step_allocation_test)
