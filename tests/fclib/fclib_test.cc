@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -226,8 +227,11 @@ INSTANTIATE_TEST_SUITE_P(SharedData, FclibFileTest,
 
 // ---- Errors -----------------------------------------------------------------
 
+// Under the test's own process id: ctest runs each test in a process of its
+// own, two at a time, and two tests writing one path would read each
+// other's output.
 std::string TempPath(const std::string& name) {
-  return (fs::path(testing::TempDir()) / ("coilsim_fclib_test_" + name)).string();
+  return (fs::path(testing::TempDir()) / ("coilsim_fclib_test_" + std::to_string(getpid()) + "_" + name)).string();
 }
 
 void WriteInt(hid_t file, const char* path, int value) {
