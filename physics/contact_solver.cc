@@ -12,30 +12,30 @@ namespace {
 using V3 = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
 
-// A slip direction t = (cos phi, sin phi) gives the cone's boundary direction
-// g(t) = (1, -mu t): r = r_n g is on the boundary, opposite the slip t.
+// The slip angle phi gives the cone's boundary direction g(phi) = (1, -mu cos
+// phi, -mu sin phi): r = r_n g is on the boundary, opposite the slip (cos, sin).
 //
-// Sliding solution of u = A r + b with u_n = 0 and u_T = lambda t, lambda >= 0,
-// r = r_n g(t), r_n >= 0. Returns false when none is found. The slip
-// direction is the root of cross(t) = t x u_T(t) with dot(t) = t . u_T >= 0.
-// Newton's method on the angle (derivative in closed form), from t0 (the
-// direction opposite the stick solution's tangential force, or the slip
-// direction of the last sweep: usually next to the root), finds it in a
-// few evaluations; each step turns t by atan(dphi) rather than dphi (t + dphi
-// t_perp, normalised: no sine or cosine taken), which leaves the iteration
-// quadratic near the root and the root the same. Failing that (unless
-// `newton_only`), a scan in angle outward from t0 brackets a root and false
-// position (Illinois) refines it. `t_out` receives the slip direction found.
-bool SolveSliding(const M3& a, const V3& b, double mu, const Eigen::Vector2d& t0, bool newton_only, V3* r,
-                  Eigen::Vector2d* t_out) {
+// Sliding solution of u = A r + b with u_n = 0 and u_T = lambda (cos phi, sin phi),
+// lambda >= 0, r = r_n g(phi), r_n >= 0. Returns false when none is found.
+// The slip angle phi is the root of cross(phi) = (cos, sin) x u_T(phi) with
+// dot(phi) = (cos, sin) . u_T >= 0. Newton's method (derivative in closed
+// form) from phi0 (the direction opposite the stick solution's tangential
+// force, or the slip angle of the last sweep: usually next to the root)
+// finds it in a few evaluations; failing that (unless `newton_only`), a scan
+// outward from phi0 brackets a root and false position (Illinois) refines
+// it. `phi_out` receives the slip angle found.
+bool SolveSliding(const M3& a, const V3& b, double mu, double phi0, bool newton_only, V3* r, double* phi_out) {
   struct Sample {
     bool ok = false;  // r_n >= 0 with a positive normal compliance along g
     double rn = 0.0, cross = 0.0, dot = 0.0;
     double slope = 0.0;  // d cross / d phi
+    double c = 0.0, s = 0.0;  // cos phi, sin phi
   };
-  // At t = (c, s), |t| = 1.
-  auto evaluate = [&](double c, double s) {
+  auto evaluate = [&](double phi) {
     Sample e;
+    const double c = std::cos(phi), s = std::sin(phi);
+    e.c = c;
+    e.s = s;
     const V3 g(1.0, -mu * c, -mu * s);
     const V3 dg(0.0, mu * s, -mu * c);  // d g / d phi
     const double ag_n = a.row(0).dot(g);
@@ -51,10 +51,10 @@ bool SolveSliding(const M3& a, const V3& b, double mu, const Eigen::Vector2d& t0
     e.ok = e.rn >= 0.0;
     return e;
   };
-  auto accept = [&](double c, double s, const Sample& e) {
+  auto accept = [&](double phi, const Sample& e) {
     if (!e.ok || e.dot < 0.0) return false;
-    *r = e.rn * V3(1.0, -mu * c, -mu * s);
-    *t_out = Eigen::Vector2d(c, s);
+    *r = e.rn * V3(1.0, -mu * e.c, -mu * e.s);  // g(phi), from the evaluation's sines
+    *phi_out = phi;
     return true;
   };
   // The cross product's scale, for the convergence test.
@@ -62,50 +62,45 @@ bool SolveSliding(const M3& a, const V3& b, double mu, const Eigen::Vector2d& t0
   const double tiny = 1e-14 * scale;
 
   // Newton, the derivative in closed form (Sample::slope).
-  double c = t0[0], s = t0[1];
+  double phi = phi0;
   for (int it = 0; it < 12; ++it) {
-    const Sample e = evaluate(c, s);
+    const Sample e = evaluate(phi);
     if (!e.ok) break;
     if (std::abs(e.cross) <= tiny) {
-      if (accept(c, s, e)) return true;
+      if (accept(phi, e)) return true;
       break;
     }
     if (!(std::abs(e.slope) > 0.0)) break;
     const double step = std::clamp(-e.cross / e.slope, -0.5, 0.5);
-    const double norm = std::sqrt(1.0 + step * step);  // |t + step t_perp|
-    const double c_next = (c - step * s) / norm;
-    s = (s + step * c) / norm;
-    c = c_next;
+    phi += step;
     if (std::abs(step) < 1e-13) {
-      const Sample f = evaluate(c, s);
-      if (accept(c, s, f)) return true;
+      const Sample f = evaluate(phi);
+      if (accept(phi, f)) return true;
       break;
     }
   }
 
   if (newton_only) return false;
-  // Bracket outward from t0, alternately on either side, then Illinois.
-  const double phi0 = std::atan2(t0[1], t0[0]);
-  auto at_angle = [&](double phi) { return evaluate(std::cos(phi), std::sin(phi)); };
+  // Bracket outward from phi0, alternately on either side, then Illinois.
   const int samples = 72;
   const double h = 2.0 * M_PI / samples;
   for (int side = 0; side < 2; ++side) {
     const double dir = side == 0 ? 1.0 : -1.0;
     double prev_phi = phi0;
-    Sample prev = at_angle(phi0);
+    Sample prev = evaluate(phi0);
     for (int k = 1; k <= samples; ++k) {
       const double p = phi0 + dir * h * k;
-      const Sample e = at_angle(p);
+      const Sample e = evaluate(p);
       const bool usable = e.ok && e.dot >= 0.0 && prev.ok && prev.dot >= 0.0;
       if (usable && (e.cross == 0.0 || (e.cross > 0.0) != (prev.cross > 0.0))) {
         double x0 = prev_phi, f0 = prev.cross, x1 = p, f1 = e.cross;
         int stale = 0;  // which end stayed twice (Illinois halving)
         for (int it = 0; it < 100; ++it) {
           const double x = f1 != f0 ? x1 - f1 * (x1 - x0) / (f1 - f0) : 0.5 * (x0 + x1);
-          const Sample m = at_angle(x);
+          const Sample m = evaluate(x);
           if (!m.ok) break;
           if (std::abs(m.cross) <= tiny || std::abs(x1 - x0) < 1e-14) {
-            if (accept(std::cos(x), std::sin(x), m)) return true;
+            if (accept(x, m)) return true;
             break;
           }
           if ((m.cross > 0.0) == (f1 > 0.0)) {
@@ -130,12 +125,12 @@ bool SolveSliding(const M3& a, const V3& b, double mu, const Eigen::Vector2d& t0
 
 // Exact solution of one contact's problem u = A r + b (open, stick or slide;
 // `lu`: A's factors); `r` holds the previous value on entry (used only by the
-// fallback). `slip_angle` (nullptr: none kept): on entry the contact's slip
-// angle in the last sweep (NaN: none), where the sliding solution is looked
-// for first; on exit the slip angle of this solution (NaN unless it slides).
+// fallback). `slip_angle`: on entry the contact's slip angle in the last
+// sweep (NaN: none), where the sliding solution is looked for first; on exit
+// the slip angle of this solution (NaN unless it slides).
 void SolveLocal(const M3& a, const Eigen::PartialPivLU<M3>& lu, const V3& b, double mu, V3* r, double* slip_angle) {
-  const double hint = slip_angle != nullptr ? *slip_angle : std::numeric_limits<double>::quiet_NaN();
-  if (slip_angle != nullptr) *slip_angle = std::numeric_limits<double>::quiet_NaN();
+  const double hint = *slip_angle;
+  *slip_angle = std::numeric_limits<double>::quiet_NaN();
   if (b[0] >= 0.0) {  // separating without this contact's force
     r->setZero();
     return;
@@ -150,22 +145,17 @@ void SolveLocal(const M3& a, const Eigen::PartialPivLU<M3>& lu, const V3& b, dou
     return;
   }
   V3 slide;
-  Eigen::Vector2d slip;
-  // From the slip direction of the last sweep (the problem moved little
-  // since) by Newton's method alone; failing that, from the direction
-  // opposite the stick solution's tangential force, bracketing if Newton
-  // fails again.
-  bool found = std::isfinite(hint) && SolveSliding(a, b, mu, Eigen::Vector2d(std::cos(hint), std::sin(hint)),
-                                                   /*newton_only=*/true, &slide, &slip);
+  // From the slip angle of the last sweep (the problem moved little since)
+  // by Newton's method alone; failing that, from the stick solution's
+  // direction, bracketing if Newton fails again.
+  bool found = std::isfinite(hint) && SolveSliding(a, b, mu, hint, /*newton_only=*/true, &slide, slip_angle);
   if (!found) {
     const V3 tangent_force = stick.allFinite() ? V3(stick) : V3(*r);
-    const double t = tangent_force.tail<2>().norm();
-    const Eigen::Vector2d t0 = t > 0.0 ? Eigen::Vector2d(-tangent_force.tail<2>() / t) : Eigen::Vector2d(-1.0, 0.0);
-    found = SolveSliding(a, b, mu, t0, /*newton_only=*/false, &slide, &slip);
+    const double phi0 = std::atan2(-tangent_force[2], -tangent_force[1]);
+    found = SolveSliding(a, b, mu, phi0, /*newton_only=*/false, &slide, slip_angle);
   }
   if (found) {
     *r = slide;
-    if (slip_angle != nullptr) *slip_angle = std::atan2(slip[1], slip[0]);
     return;
   }
   // Last resort: a few projected fixed-point steps on the natural map.
@@ -425,14 +415,16 @@ ContactSolverStats SolveContacts(ComplianceColumns& w, const Eigen::Ref<const Ei
     double change2 = 0.0;
     int moved_count = 0;
     for (Eigen::Index c = 0; c < m; ++c) {
-      // Plain sweeps: from the stick direction, no slip angle kept.
-      const double delta2 = relax(c, params.accelerate ? &slip_angle[c] : nullptr);
+      double no_hint = std::numeric_limits<double>::quiet_NaN();  // plain sweeps: from the stick direction
+      const double delta2 = relax(c, params.accelerate ? &slip_angle[c] : &no_hint);
       change2 += delta2;
       if (delta2 > 0.0) moved[moved_count++] = static_cast<int>(c);
     }
     if (!params.accelerate) {
-      FocusedRounds(params, last_change.data(), moved.data(), moved_count, focus.data(),
-                    [&](int c) { relax(c, nullptr); });
+      FocusedRounds(params, last_change.data(), moved.data(), moved_count, focus.data(), [&](int c) {
+        double no_hint = std::numeric_limits<double>::quiet_NaN();
+        relax(c, &no_hint);
+      });
     }
     ++stats.iterations;
     // The sweep's change of u, W times its change of r, before the
