@@ -920,6 +920,58 @@ nearest; the passes' broad phase taken from the main detection's):
   0.99 and p99 5.80 ms, the shipped run 0.75 / 3.29 ms, nine runs below 4 ms (x-3 at 4.25), the medians
   per run 0.75 to 1.22 ms: the spread of one host between two runs of the same work.
 
+Seventeenth day (the main solve in the tail: two changes measured, neither kept; the code of
+`make bench` is the sixteenth day's, physics unchanged):
+
+- **Where a tail step's time goes** (`perf record -g` on `coilsim_step_profile` for the y-6 run from
+  90 mm, set up at the gesture's 10 mm/s so that it follows the bench's trajectory: 400 steps, 125
+  contacts, 36 sweeps, the solve 2.0 of 3.8 ms): the sweeps' column updates 27 % of the samples, the
+  local solves 26 % (their sliding search 9.5 %, `sincos` 5.8 %, `atan2` 2.5 %, the rest of the local
+  solve 8.5 %), the focused rounds' choice 4.9 %, W's product 4.0 %.
+- **The sliding Newton without sines or cosines** (d1414ff; taken out again in 7ce2499). Each Newton
+  step turned the unit slip direction t to t + dphi t_perp, normalised (a turn by atan(dphi): still
+  quadratic near the root, and the same root), from the direction opposite the stick force (no
+  `atan2`); plain sweeps stopped computing a slip angle they do not keep. On the FCLIB problems the
+  sweeps were the same and the residuals agreed to 1e-12 (Box_Stacks 0.87 -> 0.65 ms, PerioBox 10.7 ->
+  10.1 ms); three whole deployments run side by side, two at a time: 431 -> 350 to 395 ns of solve per
+  sweep and contact. Its `make bench` (the host slower that evening: `BM_FreeMotionStep/200` 200 us
+  against 177): the shipped run 0.93 / 2.92 / 3.87 ms, the thirteen runs pooled 0.91 / 5.40 ms, p99 per
+  run 2.61 to 8.16 ms, ten below 4 ms. But the five-coil embolization took another trajectory, into
+  both known limits of the fixed-obstacle model (README): a detached coil across the catheter's mouth
+  (32.4 um between it and held nodes of the last coil in its first 0.5 mm) and then 27 jammed steps and
+  138 steps taken again in sub-steps, the last coil at 47 steps/s (the target is 60). As with b001fe2's
+  rotations (eleventh day), the change is sound and its trajectories are not better; the sweeps' gain
+  is about 5 % of a tail step. Not kept until the detached coils can move.
+- **Active-set steps between the sweeps, a third time** (after the tenth and thirteenth days; measured
+  with a temporary option): every fourth sweep, the linear problem of the sweep's guess (stick: u = 0,
+  3 unknowns; slide: u_n = 0 along its cone direction; open: r = 0), solved directly and kept where
+  its residual was lower. On a taut wire, where W does not couple normal and tangential directions,
+  354 -> 52 sweeps. On the coil's tail states none was kept (1.0 a step tried): residual 0.06 to 13
+  after the step against 0.001 to 0.006 before it. Dumped and read: a 5 % change of the normal forces
+  moves contacts that stick (u_T about 0) to slips of 0.03 wire diameters, so the linear solve throws
+  the few contacts whose guess is wrong far outside their cones. With the force directions held (normal
+  forces alone), and with the guess updated from each solve over six rounds (20 or more of about 30
+  active contacts changed their guess every round; residual 0.03 to 1.1), no better. The numbers the
+  option first gave on whole runs (y-6 at 90 mm, 36 -> 6.5 sweeps) were those of another trajectory,
+  not of its steps. What this needs is a Newton method on the whole nonsmooth problem (the
+  Alart-Curnier function, with a merit line search), not a linear step on a guess.
+- **Also measured, not kept:** the last sweep's slip direction as the plain sweeps' Newton start (on
+  the trig-free search): FCLIB within 5 %, whole runs -6 % and +8 % a sweep: nothing. NNCG
+  (`contact.accelerate`) again on the present code, the thirteen runs and the embolization beside them:
+  3.03 M sweeps against 0.95 M, 79 solves stopped at 500 sweeps, the embolization at 5.0 um: still off.
+- **A test race fixed:** two FCLIB command tests, run at once by `ctest -j2`, wrote the same temporary
+  file (seen failing once); its name now carries the process id.
+- **`make bench` on 7ce2499** (this edition; physics and trajectories the sixteenth day's, the host a
+  little slower: `BM_FreeMotionStep/200` 173 us, `BM_GaussSeidel/0` 735 us against 658): the shipped
+  run 0.72 / 2.24 / 3.08 ms (0.73 / 2.16 / 2.92 on the sixteenth day), a real-time factor of 0.96 at
+  h = 1 ms; the thirteen runs pooled median 0.85 and p99 4.98 ms (0.89 and 5.54), p99 per run 2.37 to
+  12.16 ms (median of the runs 3.00), ten below 4 ms and the same three above (y-3 5.8, x+3 10.0, y-6
+  12.2). The steps above 4 ms are 1.9 % of the steps: median 5.08 ms at 148 contacts (68 between
+  turns), 40 sweeps and 3 passes, 96 mm deployed; stage medians 0.26 ms of free motion, 0.40 of
+  detection, 0.93 of compliance, 2.49 of solve and 1.30 of passes. The embolization: the same
+  trajectory (16 steps taken again in sub-steps, every coil within 1.0 um), the last coil at 154
+  steps/s (187). Latency p50 1.33, p99 6.60 ms; segmentation 3.1 s.
+
 What is left: at the median (about 56 contacts, 54 mm, the same state) the step is about 0.14 ms of free
 motion, 0.12 ms of main detection, 0.12 ms of compliance, 0.06 ms of solve and 0.28 ms of passes
 (sixteenth day): the passes, about three a step, each a detection and a normal solve of about 0.03 ms,
@@ -937,7 +989,10 @@ fifteenth day's W and single-precision sweeps made compliance and solve cheaper 
 the sixteenth day's candidate lists took the detection out of the tail. What is left of it is three of
 the thirteen trajectories near the end of the deployment: about 150 contacts, half of them between
 turns, a solve of 30 to 70 sweeps (2.4 ms at the median of those steps), a millisecond of compliance and
-1.3 ms of passes. Next: a solver whose work does not grow with the conditioning (a Newton method on the
+1.3 ms of passes. A direct step on the sweeps' guess of which contacts stick and slide fails there
+for the third time (seventeenth day: W couples the normal and tangential directions too strongly for a
+guess that is wrong at a few contacts), and a cheaper sliding search (5 % of a tail step) moved the
+embolization into a jam. Next: a solver whose work does not grow with the conditioning (a Newton method on the
 whole nonsmooth problem with the sweeps as its fallback), and passes without the bounce (they need
 detached coils that can be pushed aside); neither was started. The five-coil embolization
 needs detached coils that move."""
