@@ -257,6 +257,23 @@ ContactSolverStats SolveContacts(const LocalContactProblem& problem, const Conta
   return SolveContacts(problem.w, problem.q, problem.mu, params, *r, *u);
 }
 
+namespace detail {
+
+// Most of a tail step's solve (perf: the column updates are 27 % of a step
+// at 125 contacts). Compiled twice, for AVX2 (four doubles an instruction)
+// and for the baseline (two), the processor's chosen once when the program
+// loads; neither has fused multiply-adds (nor contracts them: -std=c++17),
+// so both give the same sums to the bit.
+__attribute__((target_clones("avx2", "default"))) void AddSingleColumnTimes(
+    const float* __restrict c0, const float* __restrict c1, const float* __restrict c2, Eigen::Index rows, double x0,
+    double x1, double x2, double* __restrict out) {
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    out[i] += static_cast<double>(c0[i]) * x0 + static_cast<double>(c1[i]) * x1 + static_cast<double>(c2[i]) * x2;
+  }
+}
+
+}  // namespace detail
+
 namespace {
 
 // A dense W as columns.
@@ -299,14 +316,7 @@ using ColumnView = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3>, 0,
 void AddColumnTimes(ComplianceColumns& w, int c, Eigen::Index rows, const V3& x, Eigen::Ref<Eigen::VectorXd> y) {
   Eigen::Index stride = 0;
   if (const float* single = w.SingleColumn(c, &stride)) {
-    const float* c0 = single;
-    const float* c1 = single + stride;
-    const float* c2 = single + 2 * stride;
-    double* out = y.data();
-    const double x0 = x[0], x1 = x[1], x2 = x[2];
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      out[i] += static_cast<double>(c0[i]) * x0 + static_cast<double>(c1[i]) * x1 + static_cast<double>(c2[i]) * x2;
-    }
+    detail::AddSingleColumnTimes(single, single + stride, single + 2 * stride, rows, x[0], x[1], x[2], y.data());
     return;
   }
   const double* data = w.Column(c, &stride);

@@ -190,6 +190,15 @@ void FocusedRounds(const ContactSolverParams& params, const double* change, cons
   }
 }
 
+namespace detail {
+// out[i] += c0[i] x0 + c1[i] x1 + c2[i] x2 for i < rows, the floats taken in
+// double, in that order of operations: the sweeps' column update on W held
+// in single precision. Built for AVX2 and for the baseline, the processor's
+// chosen at load; both give the same sums to the bit (contact_solver.cc).
+void AddSingleColumnTimes(const float* c0, const float* c1, const float* c2, Eigen::Index rows, double x0, double x1,
+                          double x2, double* out);
+}  // namespace detail
+
 // Projection onto the Coulomb cone {|x_T| <= mu x_n}.
 Eigen::Vector3d ProjectOntoCone(const Eigen::Vector3d& x, double mu);
 

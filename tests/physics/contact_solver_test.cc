@@ -495,6 +495,31 @@ TEST(ContactSolver, AcceleratedSweepsOnColumnsSolveLikeTheDenseW) {
   for (int c = 2 * m / 3; c < m; ++c) EXPECT_FALSE(columns.asked(c)) << "contact " << c << " is clear throughout";
 }
 
+// The column update on a single-precision W (the AVX2 build where the
+// processor has it) against the same sums written out here, to the bit, for
+// row counts with every remainder of the vector width, and with columns
+// that are not aligned.
+TEST(ContactSolver, SingleColumnUpdateIsTheScalarSumToTheBit) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  for (const int rows : {1, 2, 3, 4, 5, 7, 8, 9, 31, 375, 1203}) {
+    std::vector<float> columns(3 * rows + 3);
+    for (float& v : columns) v = static_cast<float>(d(rng));
+    const float* c0 = columns.data() + 1;  // not aligned to 16 bytes
+    const float* c1 = c0 + rows;
+    const float* c2 = c1 + rows;
+    const double x0 = d(rng), x1 = d(rng), x2 = 1e-3 * d(rng);
+    std::vector<double> out(rows), expected(rows);
+    for (int i = 0; i < rows; ++i) out[i] = expected[i] = d(rng);
+    for (int i = 0; i < rows; ++i) {
+      const double sum = static_cast<double>(c0[i]) * x0 + static_cast<double>(c1[i]) * x1;
+      expected[i] += sum + static_cast<double>(c2[i]) * x2;
+    }
+    detail::AddSingleColumnTimes(c0, c1, c2, rows, x0, x1, x2, out.data());
+    for (int i = 0; i < rows; ++i) ASSERT_EQ(out[i], expected[i]) << "rows " << rows << ", row " << i;
+  }
+}
+
 TEST(ContactSolver, ConeProjection) {
   const double mu = 0.5;
   EXPECT_EQ(ProjectOntoCone(Eigen::Vector3d(1.0, 0.3, 0.0), mu), Eigen::Vector3d(1.0, 0.3, 0.0));
