@@ -920,14 +920,23 @@ nearest; the passes' broad phase taken from the main detection's):
   0.99 and p99 5.80 ms, the shipped run 0.75 / 3.29 ms, nine runs below 4 ms (x-3 at 4.25), the medians
   per run 0.75 to 1.22 ms: the spread of one host between two runs of the same work.
 
-Seventeenth day (the main solve in the tail: two changes measured, neither kept; the code of
-`make bench` is the sixteenth day's, physics unchanged):
+Seventeenth day (the main solve in the tail: its column update built for AVX2 as well, the same
+trajectories to the bit; two other changes measured, neither kept):
 
 - **Where a tail step's time goes** (`perf record -g` on `coilsim_step_profile` for the y-6 run from
   90 mm, set up at the gesture's 10 mm/s so that it follows the bench's trajectory: 400 steps, 125
   contacts, 36 sweeps, the solve 2.0 of 3.8 ms): the sweeps' column updates 27 % of the samples, the
   local solves 26 % (their sliding search 9.5 %, `sincos` 5.8 %, `atan2` 2.5 %, the rest of the local
   solve 8.5 %), the focused rounds' choice 4.9 %, W's product 4.0 %.
+- **The sweeps' column update built for AVX2 as well** (987444c): the update of u by a column of W held
+  in single precision (the floats taken in double) is a function of its own, compiled for AVX2 (four
+  doubles an instruction) and for the baseline (two) with `target_clones`, the processor's chosen when
+  the program loads; neither has fused multiply-adds, so the sums are the same to the bit (the shipped
+  sphere-3d and the five-coil embolization timelines checked whole; a new test compares it with the
+  scalar sums for every remainder of the vector width, and fails when the order of the sums changes).
+  Same state, y-6 from 90 mm (400 steps, minimum of three runs in turn): solve 2.08 -> 1.71 ms a step,
+  the stages 4.08 -> 3.63 ms, p99 10.0 -> 8.9 ms; at 54 mm solve 0.117 -> 0.105 ms. Its share of a tail
+  step fell from 27 to 19 % of the samples.
 - **The sliding Newton without sines or cosines** (d1414ff; taken out again in 7ce2499). Each Newton
   step turned the unit slip direction t to t + dphi t_perp, normalised (a turn by atan(dphi): still
   quadratic near the root, and the same root), from the direction opposite the stick force (no
@@ -961,16 +970,22 @@ Seventeenth day (the main solve in the tail: two changes measured, neither kept;
   3.03 M sweeps against 0.95 M, 79 solves stopped at 500 sweeps, the embolization at 5.0 um: still off.
 - **A test race fixed:** two FCLIB command tests, run at once by `ctest -j2`, wrote the same temporary
   file (seen failing once); its name now carries the process id.
-- **`make bench` on 7ce2499** (this edition; physics and trajectories the sixteenth day's, the host a
+- **`make bench` on 7ce2499** (the sixteenth day's code, run again before the AVX2 build; the host a
   little slower: `BM_FreeMotionStep/200` 173 us, `BM_GaussSeidel/0` 735 us against 658): the shipped
-  run 0.72 / 2.24 / 3.08 ms (0.73 / 2.16 / 2.92 on the sixteenth day), a real-time factor of 0.96 at
-  h = 1 ms; the thirteen runs pooled median 0.85 and p99 4.98 ms (0.89 and 5.54), p99 per run 2.37 to
-  12.16 ms (median of the runs 3.00), ten below 4 ms and the same three above (y-3 5.8, x+3 10.0, y-6
-  12.2). The steps above 4 ms are 1.9 % of the steps: median 5.08 ms at 148 contacts (68 between
-  turns), 40 sweeps and 3 passes, 96 mm deployed; stage medians 0.26 ms of free motion, 0.40 of
-  detection, 0.93 of compliance, 2.49 of solve and 1.30 of passes. The embolization: the same
-  trajectory (16 steps taken again in sub-steps, every coil within 1.0 um), the last coil at 154
-  steps/s (187). Latency p50 1.33, p99 6.60 ms; segmentation 3.1 s.
+  run 0.72 / 2.24 / 3.08 ms (0.73 / 2.16 / 2.92 on the sixteenth day); the thirteen runs pooled median
+  0.85 and p99 4.98 ms (0.89 and 5.54), p99 per run 2.37 to 12.16 ms, ten below 4 ms, the same three
+  above (y-3 5.8, x+3 10.0, y-6 12.2); the steps above 4 ms 1.9 %, their median 5.08 ms with 2.49 ms of
+  solve; the embolization's last coil at 154 steps/s (187), the same trajectory.
+- **`make bench` on 987444c** (this edition; the microbenchmarks on a slow spell of the host:
+  `BM_ContactCompliance/500` 9051 us against 4703 an hour before, `BM_SphereStep/40` 0.79 ms against
+  0.61; the whole runs less so): the shipped run 0.73 / 2.21 / 2.89 ms, a real-time factor of 0.97 at
+  h = 1 ms; the thirteen runs pooled median 0.93 and p99 5.30 ms, p99 per run 2.56 to 9.15 ms (median of
+  the runs 3.19), ten below 4 ms, the same three above (x+3 9.2, y-6 8.9, y-3 6.6); medians per run
+  0.73 to 1.27 ms. The steps above 4 ms are 2.1 % of the steps: median 5.21 ms at 150 contacts (70
+  between turns), 36 sweeps and 3 passes, 96 mm deployed; stage medians 0.26 ms of free motion, 0.42 of
+  detection, 1.07 of compliance, 2.07 of solve (2.49 in the run before) and 1.33 of passes. The
+  embolization: the same trajectory, every coil within 1.0 um, the last coil at 193 steps/s. Latency
+  p50 1.42, p99 3.67 ms; segmentation 3.2 s.
 
 What is left: at the median (about 56 contacts, 54 mm, the same state) the step is about 0.14 ms of free
 motion, 0.12 ms of main detection, 0.12 ms of compliance, 0.06 ms of solve and 0.28 ms of passes
