@@ -263,14 +263,21 @@ namespace detail {
 // at 125 contacts). Compiled twice, for AVX2 (four doubles an instruction)
 // and for the baseline (two), the processor's chosen once when the program
 // loads; neither has fused multiply-adds (nor contracts them: -std=c++17),
-// so both give the same sums to the bit.
-__attribute__((target_clones("avx2", "default"))) void AddSingleColumnTimes(
+// so both give the same sums to the bit. Elsewhere than on x86-64 with
+// GCC or Clang, the one baseline build.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define COILSIM_CLONES_FOR_AVX2 __attribute__((target_clones("avx2", "default")))
+#else
+#define COILSIM_CLONES_FOR_AVX2
+#endif
+COILSIM_CLONES_FOR_AVX2 void AddSingleColumnTimes(
     const float* __restrict c0, const float* __restrict c1, const float* __restrict c2, Eigen::Index rows, double x0,
     double x1, double x2, double* __restrict out) {
   for (Eigen::Index i = 0; i < rows; ++i) {
     out[i] += static_cast<double>(c0[i]) * x0 + static_cast<double>(c1[i]) * x1 + static_cast<double>(c2[i]) * x2;
   }
 }
+#undef COILSIM_CLONES_FOR_AVX2
 
 }  // namespace detail
 
