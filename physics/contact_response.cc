@@ -348,7 +348,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
       delta = next - r[a];
       if (delta != 0.0) {
         r[a] = next;
-        u.noalias() += (delta / compliance_scale) * w.col(a);
+        detail::AddColumnTimes(w.col(a).data(), m, delta / compliance_scale, u.data());
       }
     }
     last_change[a] = delta * delta;

@@ -277,6 +277,12 @@ COILSIM_CLONES_FOR_AVX2 void AddSingleColumnTimes(
     out[i] += static_cast<double>(c0[i]) * x0 + static_cast<double>(c1[i]) * x1 + static_cast<double>(c2[i]) * x2;
   }
 }
+// The projection passes' column update on W in double (NormalResponse):
+// each element on its own, so both builds give the same bits too.
+COILSIM_CLONES_FOR_AVX2 void AddColumnTimes(const double* __restrict c, Eigen::Index rows, double x,
+                                            double* __restrict out) {
+  for (Eigen::Index i = 0; i < rows; ++i) out[i] += x * c[i];
+}
 #undef COILSIM_CLONES_FOR_AVX2
 
 }  // namespace detail

@@ -197,6 +197,9 @@ namespace detail {
 // chosen at load; both give the same sums to the bit (contact_solver.cc).
 void AddSingleColumnTimes(const float* c0, const float* c1, const float* c2, Eigen::Index rows, double x0, double x1,
                           double x2, double* out);
+// out[i] += x c[i] for i < rows: the projection passes' column update (W in
+// double), built and chosen as AddSingleColumnTimes is.
+void AddColumnTimes(const double* c, Eigen::Index rows, double x, double* out);
 }  // namespace detail
 
 // Projection onto the Coulomb cone {|x_T| <= mu x_n}.

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Runs the benchmarks, keeps their outputs under BUILD/bench/ and writes
-# docs/BENCHMARKS.md (scripts/bench_report.py). Takes 15 to 45 minutes on the
+# docs/BENCHMARKS.md (scripts/bench_report.py). Takes 20 to 60 minutes on the
 # 2-core machine: most of it is the whole deployments (set COILSIM_BENCH_QUICK=1
 # to skip them; COILSIM_BENCH_KEEP=1 keeps a whole deployment whose result is
 # already in BUILD/bench/, from an earlier run of the same code). The five-coil
-# embolization is stopped after COILSIM_BENCH_EMBOLIZATION_S seconds of wall
+# embolization (each of its five runs) is stopped after COILSIM_BENCH_EMBOLIZATION_S seconds of wall
 # time (default 1500): among the rigid detached coils a coil can jam step after
 # step at about 0.8 s a step, and the report then tabulates the steps run.
 set -euo pipefail
@@ -50,6 +50,15 @@ PY
     "$build/bin/coilsim-server" --batch --case server/cases/embolization-7mm.json \
     --gesture server/gestures/embolize-5.json --result "$out/embolization-7mm.result.json" \
     --timeline "$out/embolization-7mm.timeline.csv" || true
+  echo "bench: the same embolization with the catheter tilted 2 degrees either way about x and about y: other trajectories"
+  for tilt in x+2 x-2 y+2 y-2; do
+    python3 scripts/tilt_case.py server/cases/embolization-7mm.json "$out/embolization-7mm-tilt-$tilt.json" "${tilt:0:1}" \
+      "${tilt:1}" "embolization-7mm-tilt-$tilt"
+    keep "embolization-7mm-tilt-$tilt" || timeout "${COILSIM_BENCH_EMBOLIZATION_S:-1500}" \
+      "$build/bin/coilsim-server" --batch --case "$out/embolization-7mm-tilt-$tilt.json" \
+      --gesture server/gestures/embolize-5.json --result "$out/embolization-7mm-tilt-$tilt.result.json" \
+      --timeline "$out/embolization-7mm-tilt-$tilt.timeline.csv" || true
+  done
 fi
 python3 scripts/bench_report.py "$build" docs/BENCHMARKS.md
 echo "bench: outputs in $out/, summary in docs/BENCHMARKS.md"

@@ -1142,6 +1142,31 @@ def main():
                 + (" (" + "; ".join(rejected) + ")" if rejected else "") + ".")
             add("")
 
+    emb_runs = {k: v for k, v in summaries.items() if k == "embolization-7mm" or k.startswith("embolization-7mm-tilt-")}
+    if len(emb_runs) > 1:
+        add("### The five-coil embolization over other trajectories")
+        add("")
+        add("The same case and gesture with the catheter tilted by 2 degrees either way about x and about y "
+            "(`embolization-7mm-tilt-*`: other trajectories of the same physics; the shipped run above is the "
+            "first row). The last coil's rate is the 1000-beam target's figure; a run whose last coil jammed for "
+            "good has its deployed length short of the coil's.")
+        add("")
+        add("| run | coils reached | last coil: deployed / length | last coil steps/s (1 / mean) | jammed steps | "
+            "steps taken again in sub-steps | solves at 500 sweeps | max overlap (survey) | compute time |")
+        add("|---|---|---|---|---|---|---|---|---|")
+        for run, (rows, s_) in emb_runs.items():
+            reached = max(int(r["active_coil"]) for r in rows)
+            last = [r for r in rows if int(r["active_coil"]) == reached]
+            result = load_json(os.path.join(bench, run + ".result.json")) or {}
+            length = result.get("coil_length_m")
+            deployed = float(last[-1]["deployed_length_m"])
+            capped = sum(1 for r in rows if int(r["iterations"]) >= 500)
+            add(f"| `{run}` | {reached + 1} of 5 | {1e3 * deployed:.1f} / "
+                + (f"{1e3 * length:.0f} mm" if length else "? mm")
+                + f" | {1e3 / summarise(last)['mean']:.0f} | {s_['jammed']} | {s_['substepped']} | {capped} | "
+                f"{s_['pen_max_um']:.1f} um | {s_['total_s']:.0f} s |")
+        add("")
+
     h1 = summaries.get("sphere-3d-h1ms")
     if h1:
         s_ = h1[1]
@@ -1175,6 +1200,19 @@ def main():
                     f"({rate:.0f} steps/s over the last coil of the embolization, {ok_rate:.0f} over its steps "
                     f"taken once, neither jammed nor taken again in sub-steps; 200 of the 1000 beams are simulated, the 800 of the detached coils are "
                     f"fixed obstacles).")
+                others = {k: v for k, v in emb_runs.items() if k != "embolization-7mm"}
+                if others:
+                    fast, whole = [], []
+                    for k, (rows_k, _) in others.items():
+                        reached_k = max(int(x["active_coil"]) for x in rows_k)
+                        last_k = [x for x in rows_k if int(x["active_coil"]) == reached_k]
+                        result_k = load_json(os.path.join(bench, k + ".result.json")) or {}
+                        fast.append(reached_k == 4 and 1e3 / summarise(last_k)["mean"] >= 60)
+                        whole.append(reached_k == 4 and result_k.get("coil_length_m") is not None and
+                                     float(last_k[-1]["deployed_length_m"]) >= result_k["coil_length_m"] - 1e-6)
+                    add(f"Over the {len(others)} other trajectories of the embolization: the last coil at >= 60 "
+                        f"steps/s in {sum(fast)} of {len(others)}; all five coils deployed in full in "
+                        f"{sum(whole)} of {len(others)} (table above).")
             else:
                 add(f"1000 beams with contacts at >= 60 steps/s: **not measured** — the embolization run "
                     f"did not reach its fifth coil (it reached coil {reached}, {200 * (reached + 1)} beams in the sac).")

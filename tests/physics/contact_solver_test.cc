@@ -520,6 +520,28 @@ TEST(ContactSolver, SingleColumnUpdateIsTheScalarSumToTheBit) {
   }
 }
 
+// The passes' column update on W in double, to the bit, against the
+// element-wise sum and against Eigen's u += x w.col(a), which it replaced.
+TEST(ContactSolver, DoubleColumnUpdateIsTheScalarSumToTheBit) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  for (const int rows : {1, 2, 3, 4, 5, 7, 8, 9, 31, 125, 401}) {
+    std::vector<double> column(rows + 1);
+    for (double& v : column) v = d(rng);
+    const double* c = column.data() + 1;  // not aligned to 16 bytes
+    const double x = 1e-3 * d(rng);
+    Eigen::VectorXd out(rows), expected(rows), by_eigen(rows);
+    for (int i = 0; i < rows; ++i) out[i] = expected[i] = by_eigen[i] = d(rng);
+    for (int i = 0; i < rows; ++i) expected[i] += x * c[i];
+    by_eigen.noalias() += x * Eigen::Map<const Eigen::VectorXd>(c, rows);
+    detail::AddColumnTimes(c, rows, x, out.data());
+    for (int i = 0; i < rows; ++i) {
+      ASSERT_EQ(out[i], expected[i]) << "rows " << rows << ", row " << i;
+      ASSERT_EQ(out[i], by_eigen[i]) << "rows " << rows << ", row " << i;
+    }
+  }
+}
+
 TEST(ContactSolver, ConeProjection) {
   const double mu = 0.5;
   EXPECT_EQ(ProjectOntoCone(Eigen::Vector3d(1.0, 0.3, 0.0), mu), Eigen::Vector3d(1.0, 0.3, 0.0));
