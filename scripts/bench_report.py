@@ -987,6 +987,58 @@ trajectories to the bit; two other changes measured, neither kept):
   embolization: the same trajectory, every coil within 1.0 um, the last coil at 193 steps/s. Latency
   p50 1.42, p99 3.67 ms; segmentation 3.2 s.
 
+Eighteenth day (the five-coil embolization on five trajectories; the passes' column update built for
+AVX2 as well, the same trajectories to the bit; two changes measured on the five, neither kept):
+
+- **The embolization on other trajectories.** Until now the 1000-beam figure was one run, the shipped
+  case's. `make bench` now runs the same case and gesture with the catheter tilted 2 degrees either way
+  about x and about y as well (`embolization-7mm-tilt-*`, their own table above). On the seventeenth
+  day's physics (b538c5d, run five at a time in pairs before the report's run): the shipped run as in
+  the report; x+2, x-2 and y+2 deploy all five coils, the last coil at 245, 273 and 357 steps/s, the
+  survey within 1.0 um but for 4.1 um once in y+2's third coil; y-2 meets both known limits of the
+  fixed-obstacle model (README): a detached coil lies across the catheter's mouth, and the survey finds
+  up to 116 um between it and the last coil's first 0.2 mm as they leave the catheter (held nodes, which
+  the step leaves out of its contacts), then the last coil jams for good at 7.0 of its 60 mm (3833
+  jammed steps, the rest of the gesture). So the rate target holds on all five (the jammed steps are
+  cheap there), and the whole embolization goes in on four of five.
+- **The sliding Newton without sines or cosines (seventeenth day) on the five trajectories**, with the
+  column update for AVX2 under it: solves stopped at 500 sweeps 685, 502, 706, 231 and 544 against 389,
+  333, 178, 168 and 139 (more on every trajectory, so not the draw of one trajectory); the last coil
+  jammed in two of the five (the shipped case: 27 jammed steps and 46 steps/s; y+2: for good at 12.9 mm,
+  the survey at 1.15 mm), x-2's at 54 steps/s with 106 steps in sub-steps, and y-2's survey at 11 um.
+  Its sweeps are 12-19 % cheaper but the solves it leaves are harder: not kept, now on five
+  trajectories rather than one.
+- **The passes' column update built for AVX2 as well** (60a259a): the projection passes' Gauss-Seidel
+  updates u by a column of the normal W in double, the largest part of a pass (`NormalResponse` 6.2 %
+  of a tail step's samples). It is now a function of its own built as the main solve's is (four doubles
+  an instruction, no fused multiply-add), each element on its own, so the bits are the same (the
+  shipped sphere-3d timeline and final nodes checked whole; a new test compares it with the element-wise
+  sum and with Eigen's `u += x w.col(a)`, which it replaced). Same state, y-6 from 90 mm (minimum of
+  three runs in turn): passes 0.82 -> 0.74 ms a step, all stages 3.65 -> 3.44 ms.
+- **A second, finer retry of a jammed step** (measured with a temporary change, not kept): when the
+  step's 10 sub-steps jam too, the rest of the step taken again in 40 sub-steps of h / 40. It changes
+  nothing where no step jams for good, so on y-2 the trajectory is the same up to its jam: the step at
+  7.0 mm went through (40 sub-steps, 48.6 ms) and the last coil went on, to jam for good at 18.5 mm
+  instead (1634 jammed steps by the time it was stopped, about 100 ms each with both retries). It moves
+  the jam; the cause is the detached coils that cannot move. The case option `contact.jam_substeps` at 20
+  or 40 instead of 10 (one run each) took y-2 on other trajectories from its first step taken in
+  sub-steps, and both deployed the five coils: one draw each, which says nothing about cause.
+- **A semismooth Newton method on the tail's problems** (the seventeenth day's next step; prototyped
+  apart, not in the code). Forty main solves dumped from the y-6 run at 90 mm (set up at 10 mm/s, the
+  bench's trajectory), those of 40 sweeps or more: 126 to 134 contacts, 46 to 59 with a force, the
+  sweeps 44 to 59 (1.9 to 4.8 ms each, 2.5 ms at the median). The prototype: the Alart-Curnier function
+  of the whole problem (rho per contact from its diagonal block, scaled by 0.1 to 10), contacts whose
+  augmented normal force is not positive taken out (their forces set to zero), the rest (about 45
+  contacts) solved densely (LU) each iteration with an Armijo search on half the squared function,
+  from the same warm start, to the same natural-map residual. Best setting (rho x 10): 35 of 40
+  solved, 16 iterations at the median (12 at best, none in 8 or fewer), 6.3 ms a solve (4.0 at best),
+  never faster than the sweeps on any of the forty; 5 sweeps first, then Newton: the same. An iteration
+  costs 0.37 to 0.53 ms, so it would have to converge in about 6 to break even; the first iterations
+  change the state (open, stick, slide) of 10 to 70 contacts each. Run on to 1e-8 it gets there in
+  about 21 to 27 iterations, and its answers are 5 to 6 % of |r| from the sweeps' at 1e-3 (as on the
+  tenth day). Even with an iteration three times cheaper it would cost what the sweeps cost and fail
+  on one problem in eight: not built.
+
 What is left: at the median (about 56 contacts, 54 mm, the same state) the step is about 0.14 ms of free
 motion, 0.12 ms of main detection, 0.12 ms of compliance, 0.06 ms of solve and 0.28 ms of passes
 (sixteenth day): the passes, about three a step, each a detection and a normal solve of about 0.03 ms,
