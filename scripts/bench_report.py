@@ -1038,6 +1038,16 @@ AVX2 as well, the same trajectories to the bit; two changes measured on the five
   about 21 to 27 iterations, and its answers are 5 to 6 % of |r| from the sweeps' at 1e-3 (as on the
   tenth day). Even with an iteration three times cheaper it would cost what the sweeps cost and fail
   on one problem in eight: not built.
+- **`make bench` on 6e4f44c** (this edition; the host on a slow spell for the microbenchmarks,
+  `BM_FreeMotionStep/200` 204 us against 177 on the seventeenth day): the shipped run 0.69 / 2.16 /
+  2.88 ms, a real-time factor of 1.00 at h = 1 ms; the thirteen runs pooled median 0.91 and p99 4.52 ms
+  (0.93 and 5.30), p99 per run 2.37 to 10.48 ms (median of the runs 3.03), ten below 4 ms, the same three
+  above (x+3 10.5, y-6 9.4, y-3 5.2); no solve at 500 sweeps. The steps above 4 ms are 1.4 % of the
+  steps (2.1): median 5.21 ms at 152 contacts (72 between turns), 47 sweeps and 3 passes, 96 mm
+  deployed; stage medians 0.27 ms of free motion, 0.42 of detection, 0.92 of compliance, 2.45 of solve
+  and 1.35 of passes. The five embolizations as in the table above (the same trajectories as the runs
+  before, to the bit): the shipped one's last coil at 199 steps/s, the others' at 295 to 479; y-2's
+  last coil jammed for good at 7.0 mm. Latency p50 1.33, p99 5.72 ms; segmentation 3.1 s.
 
 What is left: at the median (about 56 contacts, 54 mm, the same state) the step is about 0.14 ms of free
 motion, 0.12 ms of main detection, 0.12 ms of compliance, 0.06 ms of solve and 0.28 ms of passes
@@ -1194,7 +1204,8 @@ def main():
                 + (" (" + "; ".join(rejected) + ")" if rejected else "") + ".")
             add("")
 
-    emb_runs = {k: v for k, v in summaries.items() if k == "embolization-7mm" or k.startswith("embolization-7mm-tilt-")}
+    emb_runs = {k: v for k, v in sorted(summaries.items(), key=lambda kv: kv[0] != "embolization-7mm")
+                if k == "embolization-7mm" or k.startswith("embolization-7mm-tilt-")}  # the shipped run first
     if len(emb_runs) > 1:
         add("### The five-coil embolization over other trajectories")
         add("")
