@@ -81,6 +81,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   size_t next = 0;
   double settle_from_s = -1.0;  // when the run starts settling
   bool finished = false;        // settled to the end before max_sim_time_s
+  int64_t jammed_at_end = 0;    // jammed steps in a row up to the last step taken
   std::vector<double> step_ms;
   step_ms.reserve(static_cast<size_t>(std::min(c.run.max_sim_time_s / h + 1.0, 1e7)));
   std::vector<std::string> rejected;
@@ -123,6 +124,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
     AdvanceControls(c.run.tip_limits, h, &controls);
     const auto t0 = std::chrono::steady_clock::now();
     physics::Step(c.model, controls.input, &data);
+    jammed_at_end = data.stats.status == physics::StepStatus::kJammed ? jammed_at_end + 1 : 0;
     const auto t1 = std::chrono::steady_clock::now();
     step_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     // Penetrations are measured on the corrected geometry at every step, over
@@ -181,6 +183,9 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   // even in sub-steps (physics::StepStatus::kJammed); the run goes on, the
   // feed held briefly.
   result["jammed_steps"] = data.counters.jammed_steps;
+  // Of them, those in a row up to the end: the run ended in a jam (the coil
+  // stuck where it was, however long the gesture went on pushing).
+  result["jammed_at_end_steps"] = jammed_at_end;
   result["slip_contact_steps"] = data.counters.slip_contact_steps;
   AddMetrics(c, data, options.metrics, &result);  // cesr, cesr_2d, packing_density, neck_coverage (docs/metrics.md)
   result["counters"] = {{"recoveries", data.counters.recoveries},
@@ -198,6 +203,12 @@ json RunBatch(const Case& c, const BatchOptions& options) {
                        " steps failed and were undone (see counters)";
   } else if (!finished) {
     result["status"] = "stopped at max_sim_time_s before the run finished";
+  } else if (jammed_at_end > 0) {
+    char what[160];
+    std::snprintf(what, sizeof what, "ended jammed: the last %lld steps jammed, coil %d of %zu deployed %.1f of %.1f mm",
+                  static_cast<long long>(jammed_at_end), data.active_coil + 1, c.model.coils.size(),
+                  1e3 * data.catheter.deployed_length_m, 1e3 * coil.length_m);
+    result["status"] = what;
   } else {
     result["status"] = "ok";
   }

@@ -176,6 +176,7 @@ TEST(Batch, DeployedLengthFollowsTheGesture) {
       {"t_s": 3, "kind": "pull", "speed_mm_per_s": 4},
       {"t_s": 4.5, "kind": "stop"}]})");
   EXPECT_EQ(r["status"], "ok");
+  EXPECT_EQ(r["jammed_at_end_steps"], 0);
   EXPECT_NEAR(r["deployed_length_m"].get<double>(), 0.014, 1e-9);
   EXPECT_NEAR(r["sim_time_s"].get<double>(), 4.5 + 0.2, 1e-9);
   EXPECT_EQ(r["nodes_m"].size(), 81u);
@@ -194,6 +195,28 @@ TEST(Batch, DefaultPushDeploysAndSettlesIntoTheRestShape) {
                           "cesr", "cesr_2d", "packing_density", "neck_coverage", "status"}) {
     EXPECT_TRUE(r.contains(key)) << key;
   }
+}
+
+// A run that ends in a jam is not "ok", however long its gesture pushed:
+// the status says so, with the coil and how much of it is out, and
+// jammed_at_end_steps counts the jammed steps in a row at the end. Here
+// every step jams (an overlap budget below zero), so nothing comes out.
+TEST(Batch, ARunThatEndsJammedSaysSo) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
+  ASSERT_TRUE(c.model.contact.enabled);
+  c.model.contact.jam_overlap_m = -1.0;  // m: every step jams
+  const json r = RunGesture(c, R"({"commands": [
+      {"t_s": 0, "kind": "push", "speed_mm_per_s": 10},
+      {"t_s": 0.1, "kind": "stop"}]})");
+  const std::string status = r["status"].get<std::string>();
+  EXPECT_EQ(status.rfind("ended jammed: the last ", 0), 0u) << status;
+  EXPECT_NE(status.find("coil 1 of 1 deployed 0.0 of 40.0 mm"), std::string::npos) << status;
+  EXPECT_GT(r["steps"].get<int64_t>(), 100);
+  EXPECT_EQ(r["jammed_at_end_steps"], r["steps"]);
+  EXPECT_EQ(r["jammed_steps"], r["steps"]);
+  EXPECT_EQ(r["deployed_length_m"].get<double>(), 0.0);
 }
 
 // Detach only once fully deployed; reset puts the coil back in the catheter
