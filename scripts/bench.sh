@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the benchmarks, keeps their outputs under BUILD/bench/ and writes
-# docs/BENCHMARKS.md (scripts/bench_report.py). Takes 20 to 60 minutes on the
+# docs/BENCHMARKS.md (scripts/bench_report.py). Takes 15 to 25 minutes on the
 # 2-core machine: most of it is the whole deployments (set COILSIM_BENCH_QUICK=1
 # to skip them; COILSIM_BENCH_KEEP=1 keeps a whole deployment whose result is
 # already in BUILD/bench/, from an earlier run of the same code). The five-coil
@@ -28,7 +28,7 @@ keep() { [ "${COILSIM_BENCH_KEEP:-0}" = 1 ] && [ -s "$out/$1.result.json" ] && [
 if [ "${COILSIM_BENCH_QUICK:-0}" != 1 ]; then
   echo "bench: whole first-coil deployment into the 6 mm sphere at h = 1 ms and h = 10 ms (timelines)"
   keep sphere-3d-h1ms || "$build/bin/coilsim-server" --batch --case server/cases/sphere-3d.json \
-    --result "$out/sphere-3d-h1ms.result.json" --timeline "$out/sphere-3d-h1ms.timeline.csv"
+    --result "$out/sphere-3d-h1ms.result.json" --timeline "$out/sphere-3d-h1ms.timeline.csv" || true
   echo "bench: the same deployment with the catheter tilted (1.5, 3 and 6 degrees either way about x and about y): other trajectories"
   for tilt in x+1.5 x-1.5 x+3 x-3 x+6 x-6 y+1.5 y-1.5 y+3 y-3 y+6 y-6; do
     python3 scripts/tilt_case.py server/cases/sphere-3d.json "$out/sphere-3d-tilt-$tilt.json" "${tilt:0:1}" "${tilt:1}" \
@@ -46,18 +46,20 @@ PY
   keep sphere-3d-h10ms || "$build/bin/coilsim-server" --batch --case "$out/sphere-3d-h10ms.json" \
     --result "$out/sphere-3d-h10ms.result.json" --timeline "$out/sphere-3d-h10ms.timeline.csv" || true
   echo "bench: a whole embolization, five coils of 200 beams (1000 beams) into a 7 mm sphere (timeline)"
-  keep embolization-7mm || timeout "${COILSIM_BENCH_EMBOLIZATION_S:-1500}" \
+  # (a run stopped by the timeout writes no result: an older one must not stand beside its timeline)
+  keep embolization-7mm || { rm -f "$out/embolization-7mm.result.json"; timeout "${COILSIM_BENCH_EMBOLIZATION_S:-1500}" \
     "$build/bin/coilsim-server" --batch --case server/cases/embolization-7mm.json \
     --gesture server/gestures/embolize-5.json --result "$out/embolization-7mm.result.json" \
-    --timeline "$out/embolization-7mm.timeline.csv" || true
+    --timeline "$out/embolization-7mm.timeline.csv" || true; }
   echo "bench: the same embolization with the catheter tilted 2 degrees either way about x and about y: other trajectories"
   for tilt in x+2 x-2 y+2 y-2; do
     python3 scripts/tilt_case.py server/cases/embolization-7mm.json "$out/embolization-7mm-tilt-$tilt.json" "${tilt:0:1}" \
       "${tilt:1}" "embolization-7mm-tilt-$tilt"
-    keep "embolization-7mm-tilt-$tilt" || timeout "${COILSIM_BENCH_EMBOLIZATION_S:-1500}" \
+    keep "embolization-7mm-tilt-$tilt" || { rm -f "$out/embolization-7mm-tilt-$tilt.result.json"
+      timeout "${COILSIM_BENCH_EMBOLIZATION_S:-1500}" \
       "$build/bin/coilsim-server" --batch --case "$out/embolization-7mm-tilt-$tilt.json" \
       --gesture server/gestures/embolize-5.json --result "$out/embolization-7mm-tilt-$tilt.result.json" \
-      --timeline "$out/embolization-7mm-tilt-$tilt.timeline.csv" || true
+      --timeline "$out/embolization-7mm-tilt-$tilt.timeline.csv" || true; }
   done
 fi
 python3 scripts/bench_report.py "$build" docs/BENCHMARKS.md

@@ -999,8 +999,10 @@ AVX2 as well, the same trajectories to the bit; two changes measured on the five
   fixed-obstacle model (README): a detached coil lies across the catheter's mouth, and the survey finds
   up to 116 um between it and the last coil's first 0.2 mm as they leave the catheter (held nodes, which
   the step leaves out of its contacts), then the last coil jams for good at 7.0 of its 60 mm (3833
-  jammed steps, the rest of the gesture). So the rate target holds on all five (the jammed steps are
-  cheap there), and the whole embolization goes in on four of five.
+  jammed steps, the rest of the gesture). So the whole embolization goes in on four of five, and the
+  rate target holds on those four (y-2's 479 steps/s are mostly jammed steps, which are cheap there).
+  The batch run said `ok` all the same; a run that ends in a jam now says `ended jammed: ...` and exits
+  1 (1cfe30e, `Batch.ARunThatEndsJammedSaysSo`).
 - **The sliding Newton without sines or cosines (seventeenth day) on the five trajectories**, with the
   column update for AVX2 under it: solves stopped at 500 sweeps 685, 502, 706, 231 and 544 against 389,
   333, 178, 168 and 139 (more on every trajectory, so not the draw of one trajectory); the last coil
@@ -1265,17 +1267,22 @@ def main():
                     f"fixed obstacles).")
                 others = {k: v for k, v in emb_runs.items() if k != "embolization-7mm"}
                 if others:
-                    fast, whole = [], []
+                    met, stuck = 0, []
                     for k, (rows_k, _) in others.items():
                         reached_k = max(int(x["active_coil"]) for x in rows_k)
                         last_k = [x for x in rows_k if int(x["active_coil"]) == reached_k]
                         result_k = load_json(os.path.join(bench, k + ".result.json")) or {}
-                        fast.append(reached_k == 4 and 1e3 / summarise(last_k)["mean"] >= 60)
-                        whole.append(reached_k == 4 and result_k.get("coil_length_m") is not None and
-                                     float(last_k[-1]["deployed_length_m"]) >= result_k["coil_length_m"] - 1e-6)
-                    add(f"Over the {len(others)} other trajectories of the embolization: the last coil at >= 60 "
-                        f"steps/s in {sum(fast)} of {len(others)}; all five coils deployed in full in "
-                        f"{sum(whole)} of {len(others)} (table above).")
+                        whole = (reached_k == 4 and result_k.get("coil_length_m") is not None and
+                                 float(last_k[-1]["deployed_length_m"]) >= result_k["coil_length_m"] - 1e-6)
+                        if not whole:
+                            stuck.append(k[len("embolization-7mm-tilt-"):])
+                        elif 1e3 / summarise(last_k)["mean"] >= 60:
+                            met += 1
+                    # (a run stuck in a jam is not counted as met, however fast its jammed steps)
+                    add(f"Over the {len(others)} other trajectories of the embolization: all five coils deployed "
+                        f"in full in {len(others) - len(stuck)} of {len(others)}, the last coil at >= 60 steps/s in "
+                        f"{met} of them" + (f"; not deployed in full: {', '.join(stuck)} (table above)." if stuck
+                                            else " (table above)."))
             else:
                 add(f"1000 beams with contacts at >= 60 steps/s: **not measured** — the embolization run "
                     f"did not reach its fifth coil (it reached coil {reached}, {200 * (reached + 1)} beams in the sac).")

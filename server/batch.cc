@@ -81,7 +81,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   size_t next = 0;
   double settle_from_s = -1.0;  // when the run starts settling
   bool finished = false;        // settled to the end before max_sim_time_s
-  int64_t jammed_at_end = 0;    // jammed steps in a row up to the last step taken
+  int64_t jammed_at_end = 0;    // jammed steps in a row up to the last step taken (pauses take none)
   std::vector<double> step_ms;
   step_ms.reserve(static_cast<size_t>(std::min(c.run.max_sim_time_s / h + 1.0, 1e7)));
   std::vector<std::string> rejected;
@@ -203,7 +203,8 @@ json RunBatch(const Case& c, const BatchOptions& options) {
                        " steps failed and were undone (see counters)";
   } else if (!finished) {
     result["status"] = "stopped at max_sim_time_s before the run finished";
-  } else if (jammed_at_end > 0) {
+  } else if (jammed_at_end >= std::max<int64_t>(1, std::llround(c.model.contact.jam_hold_s / h))) {
+    // Jammed through at least the feed's hold after a jam, up to the end.
     char what[160];
     std::snprintf(what, sizeof what, "ended jammed: the last %lld steps jammed, coil %d of %zu deployed %.1f of %.1f mm",
                   static_cast<long long>(jammed_at_end), data.active_coil + 1, c.model.coils.size(),
