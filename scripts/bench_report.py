@@ -988,7 +988,7 @@ trajectories to the bit; two other changes measured, neither kept):
   p50 1.42, p99 3.67 ms; segmentation 3.2 s.
 
 Eighteenth day (the five-coil embolization on five trajectories; the passes' column update built for
-AVX2 as well, the same trajectories to the bit; two changes measured on the five, neither kept):
+AVX2 as well, the same trajectories to the bit; three things measured, none kept):
 
 - **The embolization on other trajectories.** Until now the 1000-beam figure was one run, the shipped
   case's. `make bench` now runs the same case and gesture with the catheter tilted 2 degrees either way
@@ -1007,14 +1007,14 @@ AVX2 as well, the same trajectories to the bit; two changes measured on the five
   column update for AVX2 under it: solves stopped at 500 sweeps 685, 502, 706, 231 and 544 against 389,
   333, 178, 168 and 139 (more on every trajectory, so not the draw of one trajectory); the last coil
   jammed in two of the five (the shipped case: 27 jammed steps and 46 steps/s; y+2: for good at 12.9 mm,
-  the survey at 1.15 mm), x-2's at 54 steps/s with 106 steps in sub-steps, and y-2's survey at 11 um.
+  the survey at 1.15 mm), x-2's last coil at 54 steps/s with 106 steps in sub-steps, and y-2's survey at 11 um.
   Its sweeps are 12-19 % cheaper but the solves it leaves are harder: not kept, now on five
   trajectories rather than one.
 - **The passes' column update built for AVX2 as well** (60a259a): the projection passes' Gauss-Seidel
   updates u by a column of the normal W in double, the largest part of a pass (`NormalResponse` 6.2 %
   of a tail step's samples). It is now a function of its own built as the main solve's is (four doubles
   an instruction, no fused multiply-add), each element on its own, so the bits are the same (the
-  shipped sphere-3d timeline and final nodes checked whole; a new test compares it with the element-wise
+  shipped sphere-3d and five-coil embolization timelines and final nodes checked whole; a new test compares it with the element-wise
   sum and with Eigen's `u += x w.col(a)`, which it replaced). Same state, y-6 from 90 mm (minimum of
   three runs in turn): passes 0.82 -> 0.74 ms a step, all stages 3.65 -> 3.44 ms.
 - **A second, finer retry of a jammed step** (measured with a temporary change, not kept): when the
