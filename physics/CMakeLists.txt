@@ -27,3 +27,11 @@ add_library(coilsim_physics STATIC
 target_include_directories(coilsim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(fcl REQUIRED)
 target_link_libraries(coilsim_physics PUBLIC Eigen3::Eigen PRIVATE fcl coilsim_warnings)
+# No fused multiply-add contraction, whatever the compiler's default (GCC's
+# is already off under -std=c++17, Clang's is not): the solver's column
+# updates are built twice (contact_solver.cc) and must give the same bits in
+# both builds, and a build for a target with FMA (-march=native) the same as
+# one without.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(coilsim_physics PRIVATE -ffp-contract=off)
+endif()

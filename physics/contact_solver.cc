@@ -262,9 +262,10 @@ namespace detail {
 // Most of a tail step's solve (perf: the column updates are 27 % of a step
 // at 125 contacts). Compiled twice, for AVX2 (four doubles an instruction)
 // and for the baseline (two), the processor's chosen once when the program
-// loads; neither has fused multiply-adds (nor contracts them: -std=c++17),
-// so both give the same sums to the bit. Elsewhere than on x86-64 with
-// GCC or Clang, the one baseline build.
+// loads; neither has fused multiply-adds (nor contracts them:
+// -ffp-contract=off, physics/CMakeLists.txt), so both give the same sums
+// to the bit. Elsewhere than on x86-64 with GCC or Clang, the one
+// baseline build.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define COILSIM_CLONES_FOR_AVX2 __attribute__((target_clones("avx2", "default")))
 #else
