@@ -348,7 +348,7 @@ double NormalResponse(const SimModel& model, SimData* data, double max_displacem
       delta = next - r[a];
       if (delta != 0.0) {
         r[a] = next;
-        detail::AddColumnTimes(w.col(a).data(), m, delta / compliance_scale, u.data());
+        detail::AddDoubleColumnTimes(w.col(a).data(), m, delta / compliance_scale, u.data());
       }
     }
     last_change[a] = delta * delta;

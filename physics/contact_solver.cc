@@ -280,8 +280,8 @@ COILSIM_CLONES_FOR_AVX2 void AddSingleColumnTimes(
 }
 // The projection passes' column update on W in double (NormalResponse):
 // each element on its own, so both builds give the same bits too.
-COILSIM_CLONES_FOR_AVX2 void AddColumnTimes(const double* __restrict c, Eigen::Index rows, double x,
-                                            double* __restrict out) {
+COILSIM_CLONES_FOR_AVX2 void AddDoubleColumnTimes(const double* __restrict c, Eigen::Index rows, double x,
+                                                  double* __restrict out) {
   for (Eigen::Index i = 0; i < rows; ++i) out[i] += x * c[i];
 }
 #undef COILSIM_CLONES_FOR_AVX2

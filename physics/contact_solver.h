@@ -199,7 +199,7 @@ void AddSingleColumnTimes(const float* c0, const float* c1, const float* c2, Eig
                           double x2, double* out);
 // out[i] += x c[i] for i < rows: the projection passes' column update (W in
 // double), built and chosen as AddSingleColumnTimes is.
-void AddColumnTimes(const double* c, Eigen::Index rows, double x, double* out);
+void AddDoubleColumnTimes(const double* c, Eigen::Index rows, double x, double* out);
 }  // namespace detail
 
 // Projection onto the Coulomb cone {|x_T| <= mu x_n}.

@@ -60,6 +60,10 @@ bool IsFinite(const CoilData& coil) {
 
 }  // namespace
 
+int FeedHoldSteps(const SimModel& model) {
+  return std::max(1, static_cast<int>(std::lround(model.contact.jam_hold_s / model.time_step_s)));
+}
+
 const char* StepStatusName(StepStatus status) {
   switch (status) {
     case StepStatus::kOk: return "ok";
@@ -205,7 +209,7 @@ void Step(const SimModel& model, const StepInput& input, SimData* data) {
   if (d.feed_hold_steps > 0) --d.feed_hold_steps;
   if (status == StepStatus::kJammed) {
     ++d.counters.jammed_steps;
-    d.feed_hold_steps = std::max(1, static_cast<int>(std::lround(model.contact.jam_hold_s / model.time_step_s)));
+    d.feed_hold_steps = FeedHoldSteps(model);
   }
   // Once per step, from the contacts the step reports (its last sub-step
   // when it was taken again), so that the timeline's rows sum to them: a

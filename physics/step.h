@@ -24,6 +24,10 @@ void Step(const SimModel& model, const StepInput& input, SimData* data);
 // nor advances the step (Step does).
 StepStatus TakeSubsteps(const SimModel& model, const StepInput& input, int n, SimData* data);
 
+// The steps the feed holds after a jam (ContactParams::jam_hold_s at the
+// model's h, at least 1).
+int FeedHoldSteps(const SimModel& model);
+
 // "ok", "jammed", "factorization-failed", "non-finite".
 const char* StepStatusName(StepStatus status);
 

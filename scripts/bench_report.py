@@ -1208,6 +1208,19 @@ def main():
 
     emb_runs = {k: v for k, v in sorted(summaries.items(), key=lambda kv: kv[0] != "embolization-7mm")
                 if k == "embolization-7mm" or k.startswith("embolization-7mm-tilt-")}  # the shipped run first
+
+    def last_coil(run, rows):
+        # The coil an embolization run reached and how it ended: its rows, how much of it was out, its
+        # length (from the result; None without one), its rate, and whether all five coils went in whole.
+        reached = max(int(r["active_coil"]) for r in rows)
+        last = [r for r in rows if int(r["active_coil"]) == reached]
+        length = (load_json(os.path.join(bench, run + ".result.json")) or {}).get("coil_length_m")
+        deployed = float(last[-1]["deployed_length_m"])
+        return {"reached": reached, "deployed_m": deployed, "length_m": length,
+                "rate": 1e3 / summarise(last)["mean"],
+                "whole": reached == 4 and length is not None and deployed >= length - 1e-6}
+
+    emb_last = {k: last_coil(k, rows) for k, (rows, _) in emb_runs.items()}
     if len(emb_runs) > 1:
         add("### The five-coil embolization over other trajectories")
         add("")
@@ -1220,15 +1233,11 @@ def main():
             "steps taken again in sub-steps | solves at 500 sweeps | max overlap (survey) | compute time |")
         add("|---|---|---|---|---|---|---|---|---|")
         for run, (rows, s_) in emb_runs.items():
-            reached = max(int(r["active_coil"]) for r in rows)
-            last = [r for r in rows if int(r["active_coil"]) == reached]
-            result = load_json(os.path.join(bench, run + ".result.json")) or {}
-            length = result.get("coil_length_m")
-            deployed = float(last[-1]["deployed_length_m"])
+            e = emb_last[run]
             capped = sum(1 for r in rows if int(r["iterations"]) >= 500)
-            add(f"| `{run}` | {reached + 1} of 5 | {1e3 * deployed:.1f} / "
-                + (f"{1e3 * length:.0f} mm" if length else "? mm")
-                + f" | {1e3 / summarise(last)['mean']:.0f} | {s_['jammed']} | {s_['substepped']} | {capped} | "
+            add(f"| `{run}` | {e['reached'] + 1} of 5 | {1e3 * e['deployed_m']:.1f} / "
+                + (f"{1e3 * e['length_m']:.0f} mm" if e["length_m"] else "? mm")
+                + f" | {e['rate']:.0f} | {s_['jammed']} | {s_['substepped']} | {capped} | "
                 f"{s_['pen_max_um']:.1f} um | {s_['total_s']:.0f} s |")
         add("")
 
@@ -1267,18 +1276,9 @@ def main():
                     f"fixed obstacles).")
                 others = {k: v for k, v in emb_runs.items() if k != "embolization-7mm"}
                 if others:
-                    met, stuck = 0, []
-                    for k, (rows_k, _) in others.items():
-                        reached_k = max(int(x["active_coil"]) for x in rows_k)
-                        last_k = [x for x in rows_k if int(x["active_coil"]) == reached_k]
-                        result_k = load_json(os.path.join(bench, k + ".result.json")) or {}
-                        whole = (reached_k == 4 and result_k.get("coil_length_m") is not None and
-                                 float(last_k[-1]["deployed_length_m"]) >= result_k["coil_length_m"] - 1e-6)
-                        if not whole:
-                            stuck.append(k[len("embolization-7mm-tilt-"):])
-                        elif 1e3 / summarise(last_k)["mean"] >= 60:
-                            met += 1
                     # (a run stuck in a jam is not counted as met, however fast its jammed steps)
+                    stuck = [k[len("embolization-7mm-tilt-"):] for k in others if not emb_last[k]["whole"]]
+                    met = sum(1 for k in others if emb_last[k]["whole"] and emb_last[k]["rate"] >= 60)
                     add(f"Over the {len(others)} other trajectories of the embolization: all five coils deployed "
                         f"in full in {len(others) - len(stuck)} of {len(others)}, the last coil at >= 60 steps/s in "
                         f"{met} of them" + (f"; not deployed in full: {', '.join(stuck)} (table above)." if stuck

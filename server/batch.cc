@@ -203,7 +203,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
                        " steps failed and were undone (see counters)";
   } else if (!finished) {
     result["status"] = "stopped at max_sim_time_s before the run finished";
-  } else if (jammed_at_end >= std::max<int64_t>(1, std::llround(c.model.contact.jam_hold_s / h))) {
+  } else if (jammed_at_end >= physics::FeedHoldSteps(c.model)) {
     // Jammed through at least the feed's hold after a jam, up to the end.
     char what[160];
     std::snprintf(what, sizeof what, "ended jammed: the last %lld steps jammed, coil %d of %zu deployed %.1f of %.1f mm",

@@ -534,7 +534,7 @@ TEST(ContactSolver, DoubleColumnUpdateIsTheScalarSumToTheBit) {
     for (int i = 0; i < rows; ++i) out[i] = expected[i] = by_eigen[i] = d(rng);
     for (int i = 0; i < rows; ++i) expected[i] += x * c[i];
     by_eigen.noalias() += x * Eigen::Map<const Eigen::VectorXd>(c, rows);
-    detail::AddColumnTimes(c, rows, x, out.data());
+    detail::AddDoubleColumnTimes(c, rows, x, out.data());
     for (int i = 0; i < rows; ++i) {
       ASSERT_EQ(out[i], expected[i]) << "rows " << rows << ", row " << i;
       ASSERT_EQ(out[i], by_eigen[i]) << "rows " << rows << ", row " << i;
