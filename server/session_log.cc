@@ -198,6 +198,7 @@ json RunReplay(const Case& c, const SessionRecord& record) {
                                           : (record.commands.empty() ? 0 : record.commands.back().step);
   size_t next = 0;
   int64_t refused = 0;
+  int64_t jammed_at_end = 0;  // jammed steps in a row up to the last step replayed
   while (true) {
     while (next < record.commands.size() && record.commands[next].step <= data.step) {
       std::string why;
@@ -209,6 +210,7 @@ json RunReplay(const Case& c, const SessionRecord& record) {
     // never reached with the controls paused; ignore the flag here.
     AdvanceControls(c.run.tip_limits, h, &controls);
     physics::Step(c.model, controls.input, &data);
+    jammed_at_end = data.stats.status == physics::StepStatus::kJammed ? jammed_at_end + 1 : 0;
   }
   const physics::CoilData& state = data.coils[data.active_coil];
   json nodes = json::array();
@@ -220,6 +222,11 @@ json RunReplay(const Case& c, const SessionRecord& record) {
   result["active_coil"] = data.active_coil;
   result["deployed_length_m"] = data.catheter.deployed_length_m;
   result["nodes_m"] = nodes;
+  // As in a batch result: the steps that jammed, and of them those in a row
+  // up to the end (the coil stuck where the session left it). The status
+  // stays about the replay itself: a live session has no end to reach.
+  result["jammed_steps"] = data.counters.jammed_steps;
+  result["jammed_at_end_steps"] = jammed_at_end;
   if (record.has_end) {
     bool same = record.end_active_coil == data.active_coil && record.end_nodes_m.size() == state.pose.x_m.size();
     double max_diff = 0.0;

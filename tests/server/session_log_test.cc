@@ -105,6 +105,32 @@ TEST(SessionLog, ReplayAppliesCommandsAtTheirSteps) {
   EXPECT_TRUE(again["matches_live"].get<bool>());
   record.end_nodes_m[3].x() += 1e-15;
   EXPECT_FALSE(RunReplay(c, record)["matches_live"].get<bool>());
+  EXPECT_EQ(result["jammed_steps"], 0);
+  EXPECT_EQ(result["jammed_at_end_steps"], 0);
+}
+
+// A replayed session reports its jams as a batch run does: here every step
+// jams (contacts on, in free space, with a negative overlap budget), so all
+// 200 of them, and all in a row up to the end.
+TEST(SessionLog, ReplayCountsJammedSteps) {
+  nlohmann::json case_json = SmallCase();
+  case_json["contact"]["enabled"] = true;
+  SessionRecord record;
+  record.header = Header(case_json);
+  record.commands.push_back({0, "client", "a", 1, ControlCommand{ControlKind::kPushSpeed, 0.01, {}}});
+  record.commands.push_back({200, "client", "a", 2, ControlCommand{ControlKind::kStopMotion, 0.0, {}}});
+  record.has_end = false;
+  Case c;
+  std::string error;
+  ASSERT_TRUE(CaseFromLog(record, &c, &error)) << error;
+  ASSERT_TRUE(c.model.contact.enabled);
+  c.model.contact.jam_overlap_m = -1.0;  // m: every step jams
+  const nlohmann::json result = RunReplay(c, record);
+  ASSERT_EQ(result["status"], "ok");
+  EXPECT_EQ(result["steps"], 200);
+  EXPECT_EQ(result["jammed_steps"], 200);
+  EXPECT_EQ(result["jammed_at_end_steps"], 200);
+  EXPECT_EQ(result["deployed_length_m"].get<double>(), 0.0);
 }
 
 }  // namespace
