@@ -15,6 +15,17 @@ struct CatheterPose {
   Quat tip_orientation = Quat::Identity();  // 1, tip frame to W; local z points out of the tip
 };
 
+// The catheter's shaft as an obstacle for the deployed coil: a rigid
+// cylinder of radius `outer_radius_m` about the axis, from the tip back over
+// `length_m`, open at the tip (the coil leaves through the mouth; its end face
+// is no obstacle). It stands where the tip pose puts it at the end of each
+// step. Off by default (SimModel::catheter_shaft).
+struct CatheterShaft {
+  bool obstacle = false;
+  double outer_radius_m = 0.285e-3;  // m, a 1.7 F (0.57 mm) distal shaft, the size of a 10-system microcatheter's
+  double length_m = 10e-3;           // m, of the shaft behind the tip
+};
+
 struct CatheterState {
   CatheterPose pose;
   double roll_rad = 0.0;           // rad, rotation of the held coil about the axis

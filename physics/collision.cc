@@ -59,6 +59,34 @@ constexpr double kCandidateSkinM = 100e-6;  // m
 
 }  // namespace
 
+ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& catheter, const Vec3& p,
+                                const Vec3& q, double radius_m, double reach_m) {
+  ShaftProximity out;
+  const Vec3 axis = CatheterAxis(catheter);
+  const Vec3& tip = catheter.tip_position_m;
+  // Cheap rejection: the segment's midpoint farther from the axis line than
+  // half the segment plus the surfaces and the reach.
+  const Vec3 mid = 0.5 * (p + q) - tip;
+  const Vec3 radial = mid - mid.dot(axis) * axis;
+  const double limit = 0.5 * (q - p).norm() + shaft.outer_radius_m + radius_m + reach_m;
+  if (!(radial.squaredNorm() <= limit * limit)) return out;
+  const SegmentSegmentClosest ss = ClosestSegmentSegment(p, q, tip - shaft.length_m * axis, tip);
+  if (ss.t >= 1.0) return out;  // the closest point of the axis at the mouth: the open end
+  const double gap = ss.distance - shaft.outer_radius_m - radius_m;
+  if (!(gap <= reach_m)) return out;
+  out.found = true;
+  out.gap_m = gap;
+  out.s = ss.s;
+  out.t = ss.t;
+  if (ss.distance > 1e-12) {
+    out.normal = (ss.p1 - ss.p2) / ss.distance;
+  } else {  // on the axis: any direction across it
+    const Vec3 across = (q - p) - (q - p).dot(axis) * axis;
+    out.normal = across.norm() > 0.0 ? Vec3(across.normalized()) : Vec3(axis.unitOrthogonal());
+  }
+  return out;
+}
+
 double WallGap(const SimModel& model, SimData* data, int element, int max_triangles, double reach_m,
                bool with_indentation) {
   const CoilModel& cm = model.coils[data->active_coil];
@@ -419,6 +447,32 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       if (!merged) push(c_spot);
     }
   }
+
+  // The catheter's shaft (SimModel::catheter_shaft), where the tip pose puts
+  // it at the end of the step: one contact per segment at its closest
+  // approach to the shaft, normal and point taken on the reference pose as
+  // for the wall. A segment with a held node comes out of the lumen: it is
+  // not against the shaft's outside.
+  if (model.catheter_shaft.obstacle) {
+    for (int k = 0; k < cm.element_count; ++k) {
+      if (coil.held[k] || coil.held[k + 1]) continue;
+      const ShaftProximity near = CatheterShaftGap(model.catheter_shaft, d.catheter.pose, start.x_m[k],
+                                                   start.x_m[k + 1], radius, max_gap_m + d.segment_moved_m[k]);
+      if (!near.found) continue;
+      Contact c;
+      c.kind = ContactKind::kCatheter;
+      c.element = k;
+      c.xi = near.s;
+      c.other_xi = near.t;
+      c.normal = near.normal;
+      const Vec3 relative = PointOn(pose, k, near.s) - PointOn(start, k, near.s);
+      c.gap_m = near.gap_m + c.normal.dot(relative);
+      if (c.gap_m > max_gap_m) continue;
+      c.slip_m = relative;
+      CompleteFrame(&c);
+      if (!held_point(c)) push(c);
+    }
+  }
 }
 
 namespace {
@@ -495,6 +549,14 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data) {
     for (const auto& [other_coil, e] : d.obstacle_segments) {
       const CoilPose& o = d.coils[other_coil].pose;
       overlap(pose.x_m[i], pose.x_m[i + 1], o.x_m[e], o.x_m[e + 1]);
+    }
+  }
+  if (model.catheter_shaft.obstacle) {
+    for (int k = 0; k < n; ++k) {
+      if (coil.held[k] || coil.held[k + 1]) continue;  // as the detection: out of the lumen
+      const ShaftProximity near =
+          CatheterShaftGap(model.catheter_shaft, d.catheter.pose, pose.x_m[k], pose.x_m[k + 1], radius, 0.0);
+      if (near.found) out.max_catheter_penetration_m = std::max(out.max_catheter_penetration_m, -near.gap_m);
     }
   }
   return out;

@@ -12,6 +12,7 @@
 // slip of its points.
 #include <vector>
 
+#include "physics/catheter.h"
 #include "physics/contact.h"
 #include "physics/segment_broadphase.h"
 #include "physics/wall_proximity.h"
@@ -54,14 +55,32 @@ double WallGap(const SimModel& model, SimData* data, int element, int max_triang
 
 // Independent check of a pose (not part of the step): the largest wall and
 // coil-coil overlaps (m, >= 0) over every free segment of the active coil and
-// every non-adjacent pair of its free segments (and against detached coils),
+// every non-adjacent pair of its free segments (and against detached coils
+// and the catheter's shaft, CatheterShaftGap),
 // whether or not they were contacts. The wall is taken displaced by this
 // step's loads (WallIndentation).
 struct PenetrationSurvey {
   double max_wall_penetration_m = 0.0;
   double max_self_penetration_m = 0.0;
+  double max_catheter_penetration_m = 0.0;  // against the shaft, when it is an obstacle
   int worst_wall_element = -1;
 };
 PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data);
+
+// Closest approach of the segment p-q (a capsule of radius `radius_m`) to the
+// catheter's shaft where `catheter` stands: the surface gap (m, < 0: overlap),
+// the segment's parameter there and the shaft's (1 at the tip), the unit
+// normal from the shaft's axis to the segment. `found` is false where the
+// closest point of the axis is at the mouth (the segment lies in front of
+// the open end or beside it: no contact) or the segment is beyond `reach_m`
+// of the surface.
+struct ShaftProximity {
+  bool found = false;
+  double gap_m = 0.0;
+  double s = 0.0, t = 0.0;
+  Vec3 normal = Vec3::UnitX();
+};
+ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& catheter, const Vec3& p,
+                                const Vec3& q, double radius_m, double reach_m);
 
 }  // namespace coilsim::physics

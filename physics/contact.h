@@ -12,6 +12,7 @@ enum class ContactKind : uint8_t {
   kWall,      // active coil against the vessel wall
   kSelf,      // two non-adjacent segments of the active coil
   kObstacle,  // active coil against a detached coil (held fixed)
+  kCatheter,  // active coil against the catheter's shaft (SimModel::catheter_shaft)
 };
 
 struct Contact {
@@ -19,7 +20,7 @@ struct Contact {
   int element = 0;          // segment of the active coil (nodes element, element + 1)
   double xi = 0.0;          // 1, position of the contact point along it (linear shape functions)
   int other_element = -1;   // kSelf: segment of the active coil; kObstacle: segment of `other_coil`
-  double other_xi = 0.0;    // 1, position along the other segment
+  double other_xi = 0.0;    // 1, position along the other segment (kCatheter: along the shaft's axis, 1 at the tip)
   int other_coil = -1;      // kObstacle: index of the detached coil
   int triangle = -1;        // kWall: closest wall triangle
   Vec3 normal = Vec3::UnitZ();    // 1, unit: a positive normal force moves `element` along it
@@ -41,6 +42,7 @@ struct ContactParams {
   double alarm_distance_m = 50e-6;  // m, surfaces closer than this become contacts
   double wall_friction = 0.3;       // 1, Coulomb mu against the wall
   double self_friction = 0.2;       // 1, Coulomb mu between coil segments
+  double catheter_friction = 0.2;   // 1, Coulomb mu against the catheter's shaft (SimModel::catheter_shaft)
   int max_contacts = 600;           // 1, storage is sized for this many (the closest are kept)
   int max_triangles_per_segment = 256;  // 1, wall candidates examined per segment (all within reach, in practice)
   // After the correction the contacts are detected again on the corrected

@@ -95,6 +95,7 @@ void CountKinds(const std::vector<Contact>& contacts, ContactStepStats* stats) {
     if (c.kind == ContactKind::kWall) ++stats->wall;
     if (c.kind == ContactKind::kSelf) ++stats->self;
     if (c.kind == ContactKind::kObstacle) ++stats->obstacle;
+    if (c.kind == ContactKind::kCatheter) ++stats->catheter;
   }
 }
 
@@ -409,7 +410,9 @@ void ContactResponse(const SimModel& model, SimData* data) {
   for (int a = 0; a < m; ++a) {
     const Contact& ca = d.contacts[a];
     q.segment<3>(3 * a) = Vec3(ca.gap_m, ca.tangent1.dot(ca.slip_m), ca.tangent2.dot(ca.slip_m));
-    mu[a] = ca.kind == ContactKind::kWall ? model.contact.wall_friction : model.contact.self_friction;
+    mu[a] = ca.kind == ContactKind::kWall       ? model.contact.wall_friction
+            : ca.kind == ContactKind::kCatheter ? model.contact.catheter_friction
+                                                : model.contact.self_friction;
   }
   std::optional<ColumnsOnDemand> columns;
   double compliance_scale = 0.0;
@@ -530,6 +533,10 @@ void MeasurePenetration(const SimModel& model, SimData* data) {
         stats.max_wall_penetration_m = -gap;
         stats.worst_wall_element = c.element;
       }
+    } else if (c.kind == ContactKind::kCatheter) {
+      const ShaftProximity near = CatheterShaftGap(model.catheter_shaft, d.catheter.pose, pose.x_m[c.element],
+                                                   pose.x_m[c.element + 1], radius, 0.0);
+      if (near.found) stats.max_catheter_penetration_m = std::max(stats.max_catheter_penetration_m, -near.gap_m);
     } else {
       const CoilPose& other = c.kind == ContactKind::kSelf ? pose : d.coils[c.other_coil].pose;
       const SegmentSegmentClosest ss = ClosestSegmentSegment(pose.x_m[c.element], pose.x_m[c.element + 1],
@@ -539,6 +546,7 @@ void MeasurePenetration(const SimModel& model, SimData* data) {
   }
   stats.max_wall_penetration_m = std::max(stats.max_wall_penetration_m, 0.0);
   stats.max_self_penetration_m = std::max(stats.max_self_penetration_m, 0.0);
+  stats.max_catheter_penetration_m = std::max(stats.max_catheter_penetration_m, 0.0);
 }
 
 }  // namespace coilsim::physics

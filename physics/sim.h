@@ -32,6 +32,7 @@ struct SimModel {
   double max_rotation_rate_rad_per_s = 2.0 * M_PI;  // rad/s, limit of |rotation rate|
   std::shared_ptr<const WallModel> wall;         // null: free space
   ContactParams contact;
+  CatheterShaft catheter_shaft;                  // the shaft as an obstacle (off by default)
 };
 
 enum class FeedMode { kSpeed, kTargetLength };
@@ -70,7 +71,7 @@ struct StepStats {
 
 struct ContactStepStats {
   int count = 0;                  // 1, contacts in the step
-  int wall = 0, self = 0, obstacle = 0;
+  int wall = 0, self = 0, obstacle = 0, catheter = 0;
   int iterations = 0;             // 1, Gauss-Seidel sweeps
   double residual = 0.0;          // 1, natural-map residual (scaled problem)
   ContactSolverStatus solver_status = ContactSolverStatus::kConverged;
@@ -78,6 +79,7 @@ struct ContactStepStats {
   double max_wall_indentation_m = 0.0;  // m, largest wall displacement (W_wall f)_n
   double max_wall_penetration_m = 0.0;  // m, after the correction (MeasurePenetration)
   double max_self_penetration_m = 0.0;  // m, after the correction
+  double max_catheter_penetration_m = 0.0;  // m, after the correction (SimModel::catheter_shaft)
   int worst_wall_element = -1;          // 1, the segment with the largest wall penetration (-1: none)
   int projection_passes = 0;            // 1, frictionless passes applied after the main solve
   int w_columns = 0;                    // 1, block columns of W the main solve formed (all m when W is formed whole)

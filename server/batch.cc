@@ -87,6 +87,8 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   std::vector<std::string> rejected;
   int contacts_max = 0, max_iterations = 0, nodes_escaped_max = 0;
   double max_wall_penetration = 0.0, max_self_penetration = 0.0, max_indentation = 0.0, max_residual = 0.0;
+  double max_catheter_penetration = 0.0;
+  int catheter_contacts_max = 0;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> timeline(nullptr, &std::fclose);
   if (!options.timeline_path.empty()) {
     timeline.reset(std::fopen(options.timeline_path.c_str(), "w"));
@@ -134,6 +136,7 @@ json RunBatch(const Case& c, const BatchOptions& options) {
       const physics::PenetrationSurvey survey = physics::SurveyPenetration(c.model, &data);
       cs.max_wall_penetration_m = survey.max_wall_penetration_m;
       cs.max_self_penetration_m = survey.max_self_penetration_m;
+      cs.max_catheter_penetration_m = survey.max_catheter_penetration_m;
       cs.worst_wall_element = survey.worst_wall_element;
     }
     if (c.model.wall && (data.step % kInsideCheckEvery == 0)) {
@@ -143,6 +146,8 @@ json RunBatch(const Case& c, const BatchOptions& options) {
     contacts_max = std::max(contacts_max, cs.count);
     max_wall_penetration = std::max(max_wall_penetration, cs.max_wall_penetration_m);
     max_self_penetration = std::max(max_self_penetration, cs.max_self_penetration_m);
+    max_catheter_penetration = std::max(max_catheter_penetration, cs.max_catheter_penetration_m);
+    catheter_contacts_max = std::max(catheter_contacts_max, cs.catheter);
     max_indentation = std::max(max_indentation, cs.max_wall_indentation_m);
     max_iterations = std::max(max_iterations, cs.iterations);
     if (cs.count > 0) max_residual = std::max(max_residual, cs.residual);
@@ -172,6 +177,10 @@ json RunBatch(const Case& c, const BatchOptions& options) {
   result["contacts_max"] = contacts_max;
   result["max_wall_penetration_m"] = contacts && c.model.wall ? json(max_wall_penetration) : json(nullptr);
   result["max_self_penetration_m"] = contacts ? json(max_self_penetration) : json(nullptr);
+  // Against the catheter's shaft, where it is an obstacle (case.catheter.obstacle).
+  const bool shaft = contacts && c.model.catheter_shaft.obstacle;
+  result["max_catheter_penetration_m"] = shaft ? json(max_catheter_penetration) : json(nullptr);
+  result["catheter_contacts_max"] = shaft ? json(catheter_contacts_max) : json(nullptr);
   result["nodes_escaped_max"] = c.model.wall ? json(nodes_escaped_max) : json(nullptr);
   result["max_wall_indentation_m"] = contacts && c.model.wall ? json(max_indentation) : json(nullptr);
   result["contact_solver"] = {{"max_iterations", max_iterations},

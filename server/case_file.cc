@@ -207,6 +207,7 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   cp.alarm_distance_m = 1e-3 * r.Number(contact, "alarm_distance_mm", "case.contact", 1e3 * cp.alarm_distance_m);
   cp.wall_friction = r.Number(contact, "wall_friction", "case.contact", cp.wall_friction);
   cp.self_friction = r.Number(contact, "self_friction", "case.contact", cp.self_friction);
+  cp.catheter_friction = r.Number(contact, "catheter_friction", "case.contact", cp.catheter_friction);
   cp.solver.tolerance = r.Number(contact, "tolerance", "case.contact", cp.solver.tolerance);
   cp.solver.accelerate = r.Bool(contact, "accelerate", "case.contact", cp.solver.accelerate);
   cp.solver.focus_rounds = r.WholeNumber(contact, "focus_rounds", "case.contact", cp.solver.focus_rounds, 0, 100);
@@ -222,6 +223,7 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
       r.WholeNumber(contact, "projection_stall_passes", "case.contact", cp.projection_stall_passes, 1, 100);
   cp.jam_substeps = r.WholeNumber(contact, "jam_substeps", "case.contact", cp.jam_substeps, 1, 100);
   if (r.ok() && !(cp.alarm_distance_m > 0.0 && cp.wall_friction >= 0.0 && cp.self_friction >= 0.0 &&
+                  cp.catheter_friction >= 0.0 &&
                   cp.solver.tolerance > 0.0 && cp.solver.focus_budget >= 0.0 && max_iterations >= 1 &&
                   max_iterations <= 1e6 && max_contacts >= 1 && max_contacts <= 5000)) {
     r.Fail("case.contact: alarm_distance_mm and tolerance must be > 0, frictions and focus_budget >= 0, "
@@ -239,6 +241,14 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   const Vec3 dir = UnitOrFail(&r, r.Vector(catheter, "direction", "case.catheter", Vec3::UnitZ()),
                               "case.catheter.direction");
   c.tip = TipPose(tip, dir);
+  physics::CatheterShaft& shaft = c.model.catheter_shaft;
+  shaft.obstacle = r.Bool(catheter, "obstacle", "case.catheter", shaft.obstacle);
+  shaft.outer_radius_m = 0.5e-3 * r.Number(catheter, "outer_diameter_mm", "case.catheter", 2e3 * shaft.outer_radius_m);
+  shaft.length_m = 1e-3 * r.Number(catheter, "obstacle_length_mm", "case.catheter", 1e3 * shaft.length_m);
+  if (r.ok() && !(shaft.outer_radius_m > 0.0 && shaft.outer_radius_m <= 2.5e-3 && shaft.length_m > 0.0 &&
+                  shaft.length_m <= 0.1)) {
+    r.Fail("case.catheter: outer_diameter_mm must lie in (0, 5] and obstacle_length_mm in (0, 100]");
+  }
 
   if (!j.contains("coils") || !j["coils"].is_array() || j["coils"].empty()) {
     r.Fail("case.coils must be a non-empty array");

@@ -13,6 +13,7 @@ coilsim_physics_test(cantilever_test)
 coilsim_physics_test(coil_model_test)
 coilsim_physics_test(deployment_test)
 coilsim_physics_test(catheter_test)
+coilsim_physics_test(catheter_shaft_test)
 coilsim_physics_test(contact_solver_test)
 coilsim_physics_test(geometry_test)
 # Prefixed so that `ctest -R metrics` selects the metrics tests.

@@ -104,6 +104,24 @@ TEST(CaseFile, TheSolverSettingsHaveTheirDefaultsUnlessTheCaseSetsThem) {
   EXPECT_DOUBLE_EQ(c.model.contact.solver.focus_budget, 4.0);
 }
 
+// The catheter's shaft is no obstacle unless the case makes it one; its
+// size and friction are read in mm and as a Coulomb mu.
+TEST(CaseFile, TheCathetersShaftIsAnObstacleOnlyWhereTheCaseSaysSo) {
+  Case c;
+  std::string error;
+  ASSERT_TRUE(ParseCase(FreeCase(), ".", &c, &error)) << error;
+  EXPECT_FALSE(c.model.catheter_shaft.obstacle);
+  EXPECT_DOUBLE_EQ(c.model.catheter_shaft.outer_radius_m, 0.285e-3);
+  const json on = FreeCase().patch(json::parse(R"([
+      {"op": "add", "path": "/catheter", "value": {"obstacle": true, "outer_diameter_mm": 0.7, "obstacle_length_mm": 4}},
+      {"op": "add", "path": "/contact", "value": {"catheter_friction": 0.05}}])"));
+  ASSERT_TRUE(ParseCase(on, ".", &c, &error)) << error;
+  EXPECT_TRUE(c.model.catheter_shaft.obstacle);
+  EXPECT_DOUBLE_EQ(c.model.catheter_shaft.outer_radius_m, 0.35e-3);
+  EXPECT_DOUBLE_EQ(c.model.catheter_shaft.length_m, 4e-3);
+  EXPECT_DOUBLE_EQ(c.model.contact.catheter_friction, 0.05);
+}
+
 TEST(CaseFile, BadCasesSayWhatIsWrong) {
   struct Bad {
     const char* patch;
@@ -133,6 +151,11 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": 101}}])", "pass_focus_rounds"},
       {R"([{"op": "add", "path": "/contact", "value": {"pass_focus_rounds": 1.5}}])", "pass_focus_rounds"},
       {R"([{"op": "add", "path": "/contact", "value": {"single_precision_w": 1}}])", "single_precision_w"},
+      {R"([{"op": "add", "path": "/contact", "value": {"catheter_friction": -0.1}}])", "frictions"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"obstacle": "on"}}])", "obstacle"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"outer_diameter_mm": 0}}])", "outer_diameter_mm"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"outer_diameter_mm": 6}}])", "outer_diameter_mm"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"obstacle_length_mm": -1}}])", "obstacle_length_mm"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
