@@ -1051,6 +1051,40 @@ AVX2 as well, the same trajectories to the bit; three things measured, none kept
   before, to the bit): the shipped one's last coil at 199 steps/s, the others' at 295 to 479; y-2's
   last coil jammed for good at 7.0 mm. Latency p50 1.33, p99 5.72 ms; segmentation 3.1 s.
 
+Nineteenth day (the catheter's shaft as an obstacle, opt-in; every default trajectory the same to the
+bit; the report's verdicts tested):
+
+- **The catheter's shaft as an obstacle** (`catheter.obstacle`, off by default; README, *Contacts*): a
+  rigid cylinder of 0.57 mm behind the tip, open at the mouth, one Signorini-Coulomb contact per free
+  segment at its closest approach, in the main solve, the passes, the jam check and the survey. Off, the
+  shipped sphere-3d timeline and final nodes are the eighteenth day's to the bit, and the shipped
+  embolization's contacts per coil (median / max), steps taken again in sub-steps (16), capped solves
+  (389) and packing (10.2 %) are those of its table. On, over the thirteen sphere-3d directions (one run
+  each, the last six beside another run): every run `ok`, no step jammed or taken again in sub-steps,
+  the shaft's overlap <= 1.0 um in every step, up to 16 contacts with it; in the shipped run the coil
+  touches the shaft in 7734 of 10500 steps. The cost: the shipped run 1.05 / 4.60 ms median / p99
+  (0.74 / 2.96 without, the same morning), its passes 0.47 ms a step against 0.26 (2.04 passes a step
+  against 1.89, 0.23 ms a pass against 0.14); p99 per run 3.9 to 7.1 ms (median of the runs 4.6; x+3 10.5
+  -> 4.6, y-6 9.4 -> 7.1), pooled median 1.08 and p99 5.1 ms; the shipped CESR 33.9 -> 28.5 % (another
+  trajectory). Among detached coils it fails: in the five-coil embolization the second coil, squeezed
+  between the rigid shaft, the fixed first coil and the wall, had a step of 26 passes at 7.62 s that
+  pressed the wall 1.1 mm in (its indentation; 2.3 mm later, 0.52 mm at most without the shaft), 65
+  nodes ended beyond the undeformed wall by more than the step's reach (found by a probe that ran the
+  gesture step by step and counted nodes outside the mesh and away from it), 312 steps jammed, 819 were
+  taken in sub-steps, and the gesture ended with the fourth coil at 46.8 of its 60 mm (409 s of steps).
+  Kept, off by default, for the first coil.
+- **The report's verdicts tested** (`tests/bench/bench_report_test.py`, in ctest): the target lines on
+  synthetic bench directories whose answers are known. The replay of a session log counts its jams as a
+  batch run does (`jammed_steps`, `jammed_at_end_steps`).
+- **`make bench` on 8c8af1e** (this edition; the shaft off, so the eighteenth day's trajectories; the
+  host on a fast spell for the microbenchmarks, `BM_FreeMotionStep/200` 177 us against 204): the
+  shipped run 0.70 / 2.08 / 2.93 ms, a real-time factor of 1.01 at h = 1 ms; the thirteen runs pooled
+  median 0.83 and p99 4.48 ms (0.91 and 4.52), p99 per run 2.24 to 8.49 ms (median of the runs 2.75),
+  ten below 4 ms, the same three above (x+3 8.5, y-6 8.2, y-3 5.5); no solve at 500 sweeps. The five
+  embolizations the same trajectories as the eighteenth day's (the same jammed, sub-stepped and capped
+  counts): the shipped one's last coil at 167 steps/s (199), the others' at 267 to 448; y-2's last coil
+  jammed for good at 7.0 mm. Latency p50 1.36, p99 2.96 ms; segmentation 3.0 s.
+
 What is left: at the median (about 56 contacts, 54 mm, the same state) the step is about 0.14 ms of free
 motion, 0.12 ms of main detection, 0.12 ms of compliance, 0.06 ms of solve and 0.28 ms of passes
 (sixteenth day): the passes, about three a step, each a detection and a normal solve of about 0.03 ms,
@@ -1071,10 +1105,11 @@ turns, a solve of 30 to 70 sweeps (2.4 ms at the median of those steps), a milli
 1.3 ms of passes. A direct step on the sweeps' guess of which contacts stick and slide fails there
 for the third time (seventeenth day: W couples the normal and tangential directions too strongly for a
 guess that is wrong at a few contacts), and a cheaper sliding search (5 % of a tail step) moved the
-embolization into a jam. Next: a solver whose work does not grow with the conditioning (a Newton method on the
-whole nonsmooth problem with the sweeps as its fallback), and passes without the bounce (they need
-detached coils that can be pushed aside); neither was started. The five-coil embolization
-needs detached coils that move."""
+embolization into a jam. A solver whose work does not grow with the conditioning was prototyped on the eighteenth
+day (a semismooth Newton method on the whole nonsmooth problem) and was not faster. What remains is the
+model: detached coils that move (a block-diagonal system of chains, W summed over the coils a contact
+touches), which the five-coil embolization's y-2 trajectory needs, which passes without the bounce wait
+for, and with which the catheter's shaft could be on in an embolization too."""
 
 
 def main():

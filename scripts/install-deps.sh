@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libbenchmark-dev           # tests and benchmarks
   libfclib-dev                            # FCLIB contact problems (tests/fclib)
   nodejs                                  # test only: recordings read by @mcap/core (skipped without npm)
+  python3                                 # make bench (its report, the tilted cases) and the report's test
 )
 
 missing=()

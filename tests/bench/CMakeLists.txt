@@ -24,3 +24,11 @@ target_compile_definitions(coilsim_segment_bench PRIVATE COILSIM_SHARED_DIR="${C
 # A profiling tool: deploy a case to a length, then time steps (see its header).
 add_executable(coilsim_step_profile step_profile.cc)
 target_link_libraries(coilsim_step_profile PRIVATE coilsim_server coilsim_warnings)
+
+# The report's verdicts on the Benchmarks targets, on synthetic bench
+# directories whose answers are known (scripts/bench_report.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME bench.report_verdicts
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bench_report_test.py ${PROJECT_SOURCE_DIR})
+endif()
