@@ -25,6 +25,21 @@ Vec3 PointOn(const CoilPose& pose, int element, double xi) {
   return (1.0 - xi) * pose.x_m[element] + xi * pose.x_m[element + 1];
 }
 
+// A contact of segment k at xi with normal n (closest points taken on the
+// reference pose, `start`): its gap there advanced by the free displacement
+// of the point along n (linearised), that displacement its slip.
+Contact SegmentContact(ContactKind kind, int k, double xi, const Vec3& normal, double gap_at_start_m,
+                       const CoilPose& start, const CoilPose& pose) {
+  Contact c;
+  c.kind = kind;
+  c.element = k;
+  c.xi = xi;
+  c.normal = normal;
+  c.slip_m = PointOn(pose, k, xi) - PointOn(start, k, xi);
+  c.gap_m = gap_at_start_m + normal.dot(c.slip_m);
+  return c;
+}
+
 WallCandidates Candidates(const int* triangles, const double* bounds_m, int count, double slack_m) {
   WallCandidates c;
   c.triangle = triangles;
@@ -256,19 +271,12 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       d.wall_clearance_x_m[2 * k + 1] = q0;
       d.wall_nearest_triangle[k] = near.triangle;
       if (!near.found) continue;
-      Contact best;
-      best.kind = ContactKind::kWall;
-      best.element = k;
-      best.xi = near.xi;
+      Contact best = SegmentContact(ContactKind::kWall, k, near.xi, near.normal, near.gap_m, start, pose);
       best.triangle = near.triangle;
-      best.normal = near.normal;
-      const Vec3 moved_point = PointOn(pose, k, best.xi) - PointOn(start, k, best.xi);
-      best.gap_m = near.gap_m + best.normal.dot(moved_point);
       if (best.gap_m > max_gap_m) continue;  // the indentation below only widens the gap
       // The wall where earlier passes of this step pushed it.
       best.gap_m += WallIndentation(model, d, PointOn(start, k, best.xi), best.normal);
       if (best.gap_m > max_gap_m) continue;
-      best.slip_m = moved_point;
       CompleteFrame(&best);
       if (held_point(best)) continue;
       // Two adjacent segments touching the wall near their shared node would
@@ -459,16 +467,9 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       const ShaftProximity near = CatheterShaftGap(model.catheter_shaft, d.catheter.pose, start.x_m[k],
                                                    start.x_m[k + 1], radius, max_gap_m + d.segment_moved_m[k]);
       if (!near.found) continue;
-      Contact c;
-      c.kind = ContactKind::kCatheter;
-      c.element = k;
-      c.xi = near.s;
+      Contact c = SegmentContact(ContactKind::kCatheter, k, near.s, near.normal, near.gap_m, start, pose);
       c.other_xi = near.t;
-      c.normal = near.normal;
-      const Vec3 relative = PointOn(pose, k, near.s) - PointOn(start, k, near.s);
-      c.gap_m = near.gap_m + c.normal.dot(relative);
       if (c.gap_m > max_gap_m) continue;
-      c.slip_m = relative;
       CompleteFrame(&c);
       if (!held_point(c)) push(c);
     }
