@@ -19,7 +19,8 @@ struct CatheterPose {
 // cylinder of radius `outer_radius_m` about the axis, from the tip back over
 // `length_m`, open at the tip (the coil leaves through the mouth; its end face
 // is no obstacle). It stands where the tip pose puts it at the end of each
-// step. Off by default (SimModel::catheter_shaft).
+// step; its motion within the step is not in the contacts' slip (friction
+// acts on the coil's own motion). Off by default (SimModel::catheter_shaft).
 struct CatheterShaft {
   bool obstacle = false;
   double outer_radius_m = 0.285e-3;  // m, a 1.7 F (0.57 mm) distal shaft, the size of a 10-system microcatheter's

@@ -85,13 +85,32 @@ ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& 
   const Vec3 radial = mid - mid.dot(axis) * axis;
   const double limit = 0.5 * (q - p).norm() + shaft.outer_radius_m + radius_m + reach_m;
   if (!(radial.squaredNorm() <= limit * limit)) return out;
-  const SegmentSegmentClosest ss = ClosestSegmentSegment(p, q, tip - shaft.length_m * axis, tip);
-  if (ss.t >= 1.0) return out;  // the closest point of the axis at the mouth: the open end
+  // Depth behind the mouth's plane (> 0 behind it) and distance from the axis line.
+  auto depth = [&](const Vec3& x) { return -(x - tip).dot(axis); };
+  auto off_axis = [&](const Vec3& x) { return ((x - tip) - (x - tip).dot(axis) * axis).norm(); };
+  // An end in the lumen (behind the mouth, within what the wire's axis can
+  // reach of the catheter's inside it): the segment is coming out of the
+  // catheter, not against its outside. A node released this step sits there
+  // at the start of the step.
+  const double lumen_m = std::max(shaft.outer_radius_m - 2.0 * radius_m, 0.0);
+  for (const Vec3* x : {&p, &q}) {
+    const double dx = depth(*x);
+    if (dx >= 0.0 && dx <= shaft.length_m && off_axis(*x) <= lumen_m) return out;
+  }
+  // The part of the segment behind the mouth's plane (the open end is no
+  // obstacle), measured against the axis; s is mapped back to the whole segment.
+  const double dp = depth(p), dq = depth(q);
+  if (dp < 0.0 && dq < 0.0) return out;  // wholly in front of the mouth
+  double s0 = 0.0, s1 = 1.0;
+  if (dp < 0.0) s0 = dp / (dp - dq);
+  if (dq < 0.0) s1 = dp / (dp - dq);
+  const Vec3 a = p + s0 * (q - p), b = p + s1 * (q - p);
+  const SegmentSegmentClosest ss = ClosestSegmentSegment(a, b, tip - shaft.length_m * axis, tip);
   const double gap = ss.distance - shaft.outer_radius_m - radius_m;
   if (!(gap <= reach_m)) return out;
   out.found = true;
   out.gap_m = gap;
-  out.s = ss.s;
+  out.s = s0 + ss.s * (s1 - s0);
   out.t = ss.t;
   if (ss.distance > 1e-12) {
     out.normal = (ss.p1 - ss.p2) / ss.distance;

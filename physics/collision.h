@@ -70,10 +70,12 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data);
 // Closest approach of the segment p-q (a capsule of radius `radius_m`) to the
 // catheter's shaft where `catheter` stands: the surface gap (m, < 0: overlap),
 // the segment's parameter there and the shaft's (1 at the tip), the unit
-// normal from the shaft's axis to the segment. `found` is false where the
-// closest point of the axis is at the mouth (the segment lies in front of
-// the open end or beside it: no contact) or the segment is beyond `reach_m`
-// of the surface.
+// normal from the shaft's axis to the segment. Only the part of the segment
+// behind the mouth's plane is measured (the open end is no obstacle).
+// `found` is false where the segment lies wholly in front of the mouth, where
+// an end of it lies in the lumen (within outer radius - 2 radius_m of the
+// axis, behind the mouth: the wire coming out), or beyond `reach_m` of the
+// surface.
 struct ShaftProximity {
   bool found = false;
   double gap_m = 0.0;

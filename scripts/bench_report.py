@@ -1055,24 +1055,36 @@ Nineteenth day (the catheter's shaft as an obstacle, opt-in; every default traje
 bit; the report's verdicts tested):
 
 - **The catheter's shaft as an obstacle** (`catheter.obstacle`, off by default; README, *Contacts*): a
-  rigid cylinder of 0.57 mm behind the tip, open at the mouth, one Signorini-Coulomb contact per free
+  rigid tube of 0.57 mm behind the tip, open at the mouth, one Signorini-Coulomb contact per free
   segment at its closest approach, in the main solve, the passes, the jam check and the survey. Off, the
   shipped sphere-3d timeline and final nodes are the eighteenth day's to the bit, and the shipped
   embolization's contacts per coil (median / max), steps taken again in sub-steps (16), capped solves
-  (389) and packing (10.2 %) are those of its table. On, over the thirteen sphere-3d directions (one run
-  each, the last six beside another run): every run `ok`, no step jammed or taken again in sub-steps,
-  the shaft's overlap <= 1.0 um in every step, up to 16 contacts with it; in the shipped run the coil
-  touches the shaft in 7734 of 10500 steps. The cost: the shipped run 1.05 / 4.60 ms median / p99
-  (0.74 / 2.96 without, the same morning), its passes 0.47 ms a step against 0.26 (2.04 passes a step
-  against 1.89, 0.23 ms a pass against 0.14); p99 per run 3.9 to 7.1 ms (median of the runs 4.6; x+3 10.5
-  -> 4.6, y-6 9.4 -> 7.1), pooled median 1.08 and p99 5.1 ms; the shipped CESR 33.9 -> 28.5 % (another
-  trajectory). Among detached coils it fails: in the five-coil embolization the second coil, squeezed
-  between the rigid shaft, the fixed first coil and the wall, had a step of 26 passes at 7.62 s that
-  pressed the wall 1.1 mm in (its indentation; 2.3 mm later, 0.52 mm at most without the shaft), 65
-  nodes ended beyond the undeformed wall by more than the step's reach (found by a probe that ran the
-  gesture step by step and counted nodes outside the mesh and away from it), 312 steps jammed, 819 were
-  taken in sub-steps, and the gesture ended with the fourth coil at 46.8 of its 60 mm (409 s of steps).
-  Kept, off by default, for the first coil.
+  (389) and packing (10.2 %) are those of its table; so is this edition's run below.
+  - *The first version was wrong*, and its measurements are not kept: it took a segment's held flags
+    after the catheter advanced but its geometry from the start of the step, where a node released in
+    the step still stands on the axis behind the mouth, measured 0.41 mm deep in the shaft; the solve
+    kicked it sideways at every release whose step left it a little behind the mouth (a push speed whose
+    step is no divisor of the element length; at 10 and 20 mm/s it depends on round-off). Found by a
+    review of the diff. With it, the shaft-on runs had taken 1.05 / 4.60 ms in the shipped run, and the
+    five-coil embolization had jammed 312 steps, pressed the wall 2.3 mm in and reached only its fourth
+    coil. Now a segment with an end in the lumen (behind the mouth within R - d of the axis) is no
+    contact, and only the part of a segment behind the mouth's plane is measured (a segment crossing
+    the plane beside the rim was missed); `CatheterShaft.ACoilLeavingTheMouthIsNoContact` fails on the
+    first version (6 false contacts in 3 mm at 17 mm/s).
+  - The fixed code, shaft on, one run each, one at a time: the thirteen directions all `ok`, no step
+    jammed or taken again in sub-steps, the shaft's overlap <= 1.0 um in every step, up to 11 contacts
+    with it, the coil on the shaft in 6590 of the shipped run's 10500 steps; the shipped run 0.92 / 3.46 ms
+    median / p99 (0.74 / 2.96 without, the same morning; Gauss-Seidel 9.5 sweeps a step against 6.1,
+    passes 0.29 ms a step against 0.26); p99 per run 3.5 to 8.6 ms (median of the runs 5.3, two below 4
+    ms), medians per run 0.86 to 1.31 ms, pooled median 1.05 and p99 5.9 ms. The five-coil
+    embolization with it (two runs at a time): the shipped trajectory deploys all five coils, no jammed
+    step, 26 taken again in sub-steps, every overlap within 1.0 um (shaft included), no node beyond the
+    wall, the last coil at 235 steps/s; x+2 and x-2 all five too (484 and 86 steps/s; 35 and 143 steps
+    in sub-steps); y-2, which jams for good at 7 mm without the shaft, goes in whole on this other
+    trajectory (142 steps/s, survey 4.3 um); y+2 brings its last coil out whole and then jams for the last
+    600 steps of the gesture (its settling, 3.5 um), `ended jammed`. Kept, off by default: slower over the
+    directions, one embolization of five ending jammed, and every trajectory of the tables of record
+    would change.
 - **The report's verdicts tested** (`tests/bench/bench_report_test.py`, in ctest): the target lines on
   synthetic bench directories whose answers are known. The replay of a session log counts its jams as a
   batch run does (`jammed_steps`, `jammed_at_end_steps`).

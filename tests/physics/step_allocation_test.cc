@@ -74,6 +74,7 @@ struct Tally {
   long elsewhere = 0;   // in the other steps
   int release_steps = 0, contact_steps = 0, pass_steps = 0, substepped_steps = 0, jammed_steps = 0;
   int obstacle_steps = 0;  // steps with contacts against a detached coil
+  int catheter_steps = 0;  // steps with contacts against the catheter's shaft
 };
 
 // With `detached_first` coils first deployed whole and detached (fixed
@@ -130,6 +131,7 @@ Tally CountAllocations(const SimModel& model, int detached_first = 0) {
     t.substepped_steps += data.stats.substeps > 0;
     t.jammed_steps += data.stats.status == StepStatus::kJammed;
     t.obstacle_steps += data.contact_stats.obstacle > 0;
+    t.catheter_steps += data.contact_stats.catheter > 0;
   }
   return t;
 }
@@ -184,6 +186,17 @@ TEST(Step, NoAllocationAmongADetachedCoil) {
   EXPECT_EQ(t.at_release, 0);
   EXPECT_GT(t.release_steps, 10);
   EXPECT_GT(t.obstacle_steps, 100);
+}
+
+// The same with the catheter's shaft as an obstacle: its contacts, in the
+// main solve and the passes.
+TEST(Step, NoAllocationWithTheCathetersShaftAnObstacle) {
+  SimModel model = BumpyDeployment();
+  model.catheter_shaft.obstacle = true;
+  const Tally t = CountAllocations(model);
+  EXPECT_EQ(t.elsewhere, 0);
+  EXPECT_EQ(t.at_release, 0);
+  EXPECT_GT(t.catheter_steps, 10);
 }
 
 }  // namespace

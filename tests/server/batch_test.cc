@@ -156,6 +156,8 @@ TEST(CaseFile, BadCasesSayWhatIsWrong) {
       {R"([{"op": "add", "path": "/catheter", "value": {"outer_diameter_mm": 0}}])", "outer_diameter_mm"},
       {R"([{"op": "add", "path": "/catheter", "value": {"outer_diameter_mm": 6}}])", "outer_diameter_mm"},
       {R"([{"op": "add", "path": "/catheter", "value": {"obstacle_length_mm": -1}}])", "obstacle_length_mm"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"obstacle": true, "outer_diameter_mm": 0.2}}])", "primary diameter"},
+      {R"([{"op": "add", "path": "/catheter", "value": {"obstacle": true}}, {"op": "add", "path": "/contact", "value": {"enabled": false}}])", "contact.enabled"},
   };
   for (const Bad& b : bad) {
     const json j = FreeCase().patch(json::parse(b.patch));
