@@ -382,6 +382,12 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
       oq = oq0 = obstacle.x_m[other_element + 1];
       c.kind = ContactKind::kObstacle;
     }
+    // Two segments of the active coil less than a wire diameter apart along
+    // it touch by construction where elements are shorter than the wire is
+    // thick (a straight wire's next-but-one is an element length away), and
+    // a wire cannot bend back onto itself within a diameter: no contact.
+    // (Elements of d or longer never meet this.)
+    if (other < n_active && cm.arc_position_m[other] - cm.arc_position_m[k + 1] < 2.0 * radius) continue;
     const Vec3& p0 = start.x_m[k];
     const Vec3& q0 = start.x_m[k + 1];
     // The boxes overlap; the bounding spheres rule out most such pairs (the
@@ -564,6 +570,7 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data) {
   for (int i = 0; i < n; ++i) {
     if (!free_segment(i)) continue;
     for (int j = i + 2; j < n; ++j) {
+      if (cm.arc_position_m[j] - cm.arc_position_m[i + 1] < 2.0 * radius) continue;  // as the detection
       if (free_segment(j)) overlap(pose.x_m[i], pose.x_m[i + 1], pose.x_m[j], pose.x_m[j + 1]);
     }
     for (const auto& [other_coil, e] : d.obstacle_segments) {

@@ -363,5 +363,58 @@ TEST(SurveyPenetration, FindsASegmentWhollyBehindTheWall) {
   EXPECT_EQ(SurveyPenetration(model, &data).max_wall_penetration_m, 0.0);
 }
 
+// Elements shorter than the wire is thick (0.1 mm of a 0.254 mm wire, as a
+// planning run of a short coil with the case's element count gets): along a
+// straight wire the next-but-one segments are 0.1 mm apart and overlapped
+// by construction. They are no contact, so a helical coil pushed out into
+// free space with contacts on takes its rest shape as it does with them off
+// (before, those contacts held it straight: the tip 0.14 mm off the axis
+// after 16 mm).
+TEST(DetectCollisions, ShortElementsOfOneWireAreNoContact) {
+  auto coil_with = [](bool contacts) {
+    SimModel model;
+    CoilSpec spec;
+    spec.shape.kind = RestShapeKind::kHelical;
+    spec.shape.length_m = 12e-3;
+    spec.shape.loop_diameter_m = 4e-3;
+    spec.shape.element_count = 120;  // 0.1 mm
+    spec.rayleigh_stiffness_s = 1e-2;
+    CoilModel coil;
+    std::string error;
+    EXPECT_TRUE(BuildCoilModel(spec, &coil, &error)) << error;
+    model.coils.push_back(coil);
+    model.contact.enabled = contacts;
+    return model;
+  };
+  const SimModel on = coil_with(true), off = coil_with(false);
+  SimData with, without;
+  std::string error;
+  ASSERT_TRUE(MakeSimData(on, CatheterPose{}, &with, &error)) << error;
+  ASSERT_TRUE(MakeSimData(off, CatheterPose{}, &without, &error)) << error;
+  StepInput input;
+  input.push_speed_m_per_s = 20e-3;
+  for (int step = 0; step < 700; ++step) {  // 12 mm out at 600, then settling
+    if (step == 600) input.push_speed_m_per_s = 0.0;
+    Step(on, input, &with);
+    Step(off, input, &without);
+    ASSERT_EQ(with.stats.status, StepStatus::kOk) << "step " << step;
+  }
+  // A close-wound helix touches itself turn on turn (pitch = d), a loop
+  // (12.6 mm of wire) apart: not within 12 mm. Segments a few elements apart
+  // on the curve come within the alarm distance (listed, open, no force).
+  EXPECT_EQ(SurveyPenetration(on, &with).max_self_penetration_m, 0.0);
+  // The same coil as without contacts (to round-off: the open contacts'
+  // zero forces still pass through the correction).
+  double worst = 0.0;
+  for (size_t i = 0; i < with.coils[0].pose.x_m.size(); ++i) {
+    worst = std::max(worst, (with.coils[0].pose.x_m[i] - without.coils[0].pose.x_m[i]).norm());
+  }
+  EXPECT_LT(worst, 1e-12) << worst;
+  // And it curled: nodes as far as about a loop's diameter (4 mm) off the catheter's axis.
+  double farthest = 0.0;
+  for (const Vec3& x : with.coils[0].pose.x_m) farthest = std::max(farthest, std::hypot(x.x(), x.y()));
+  EXPECT_GT(farthest, 3e-3) << farthest;
+}
+
 }  // namespace
 }  // namespace coilsim::physics
