@@ -62,6 +62,12 @@ constexpr double kLineContactTieM = 1e-9;  // m: a closest point this much neare
 // always merged: both sides move, and keeping both arms made the sidewall
 // deployments jam near their end (measured), where merged they do not.
 constexpr double kObstacleMergeNormalCosine = 0.906;
+// Segments of one coil less than this many wire diameters apart along it are
+// no contact (DetectCollisions): 2 % above one diameter, since on a bend of
+// radius rho the chord of an arc d(1 + e) still falls short of d unless
+// e > d^2 / (24 rho^2), 0.3 % at rho = 1 mm. (The shipped cases' elements,
+// 0.3 mm and longer for a 0.254 mm wire, are never near it.)
+constexpr double kSameWireArc = 1.02;
 // A contact whose point's weight on the free nodes (linear shape functions,
 // both segments of a self-contact) is below this is left out (held_point).
 constexpr double kMinFreeWeight = 0.05;
@@ -75,7 +81,7 @@ constexpr double kCandidateSkinM = 100e-6;  // m
 }  // namespace
 
 ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& catheter, const Vec3& p,
-                                const Vec3& q, double radius_m, double reach_m) {
+                                const Vec3& q, double radius_m, double reach_m, double mouth_m) {
   ShaftProximity out;
   const Vec3 axis = CatheterAxis(catheter);
   const Vec3& tip = catheter.tip_position_m;
@@ -88,14 +94,16 @@ ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& 
   // Depth behind the mouth's plane (> 0 behind it) and distance from the axis line.
   auto depth = [&](const Vec3& x) { return -(x - tip).dot(axis); };
   auto off_axis = [&](const Vec3& x) { return ((x - tip) - (x - tip).dot(axis) * axis).norm(); };
-  // An end in the lumen (behind the mouth, within what the wire's axis can
-  // reach of the catheter's inside it): the segment is coming out of the
-  // catheter, not against its outside. A node released this step sits there
-  // at the start of the step.
-  const double lumen_m = std::max(shaft.outer_radius_m - 2.0 * radius_m, 0.0);
+  // An end in the lumen at the mouth (behind it by no more than `mouth_m`,
+  // within what the wire's axis can reach of the catheter's inside it, and
+  // 0.1 um for round-off): the segment is coming out of the catheter, not
+  // against its outside. A node released in a step stands there, on the
+  // axis, at the step's start. Deeper in, a node near the axis is inside
+  // the shaft and measured as such.
+  const double lumen_m = std::max(shaft.outer_radius_m - 2.0 * radius_m, 0.0) + 1e-7;
   for (const Vec3* x : {&p, &q}) {
     const double dx = depth(*x);
-    if (dx >= 0.0 && dx <= shaft.length_m && off_axis(*x) <= lumen_m) return out;
+    if (dx >= 0.0 && dx <= mouth_m && off_axis(*x) <= lumen_m) return out;
   }
   // The part of the segment behind the mouth's plane (the open end is no
   // obstacle), measured against the axis; s is mapped back to the whole segment.
@@ -114,11 +122,15 @@ ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& 
   out.t = ss.t;
   if (ss.distance > 1e-12) {
     out.normal = (ss.p1 - ss.p2) / ss.distance;
-  } else {  // on the axis: any direction across it
-    const Vec3 across = (q - p) - (q - p).dot(axis) * axis;
+  } else {  // on the axis: across both the axis and the segment (out of the plane they span)
+    const Vec3 across = axis.cross(q - p);
     out.normal = across.norm() > 0.0 ? Vec3(across.normalized()) : Vec3(axis.unitOrthogonal());
   }
   return out;
+}
+
+double CatheterMouthDepth(const SimModel& model, double radius_m) {
+  return std::max(2.0 * radius_m, model.max_push_speed_m_per_s * model.time_step_s);
 }
 
 double WallGap(const SimModel& model, SimData* data, int element, int max_triangles, double reach_m,
@@ -387,7 +399,7 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
     // thick (a straight wire's next-but-one is an element length away), and
     // a wire cannot bend back onto itself within a diameter: no contact.
     // (Elements of d or longer never meet this.)
-    if (other < n_active && cm.arc_position_m[other] - cm.arc_position_m[k + 1] < 2.0 * radius) continue;
+    if (other < n_active && cm.arc_position_m[other] - cm.arc_position_m[k + 1] < kSameWireArc * 2.0 * radius) continue;
     const Vec3& p0 = start.x_m[k];
     const Vec3& q0 = start.x_m[k + 1];
     // The boxes overlap; the bounding spheres rule out most such pairs (the
@@ -489,8 +501,9 @@ void DetectCollisions(const SimModel& model, const CoilPose& reference, double m
   if (model.catheter_shaft.obstacle) {
     for (int k = 0; k < cm.element_count; ++k) {
       if (coil.held[k] || coil.held[k + 1]) continue;
-      const ShaftProximity near = CatheterShaftGap(model.catheter_shaft, d.catheter.pose, start.x_m[k],
-                                                   start.x_m[k + 1], radius, max_gap_m + d.segment_moved_m[k]);
+      const ShaftProximity near =
+          CatheterShaftGap(model.catheter_shaft, d.catheter.pose, start.x_m[k], start.x_m[k + 1], radius,
+                           max_gap_m + d.segment_moved_m[k], CatheterMouthDepth(model, radius));
       if (!near.found) continue;
       Contact c = SegmentContact(ContactKind::kCatheter, k, near.s, near.normal, near.gap_m, start, pose);
       c.other_xi = near.t;
@@ -570,7 +583,7 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data) {
   for (int i = 0; i < n; ++i) {
     if (!free_segment(i)) continue;
     for (int j = i + 2; j < n; ++j) {
-      if (cm.arc_position_m[j] - cm.arc_position_m[i + 1] < 2.0 * radius) continue;  // as the detection
+      if (cm.arc_position_m[j] - cm.arc_position_m[i + 1] < kSameWireArc * 2.0 * radius) continue;  // as the detection
       if (free_segment(j)) overlap(pose.x_m[i], pose.x_m[i + 1], pose.x_m[j], pose.x_m[j + 1]);
     }
     for (const auto& [other_coil, e] : d.obstacle_segments) {
@@ -581,8 +594,8 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data) {
   if (model.catheter_shaft.obstacle) {
     for (int k = 0; k < n; ++k) {
       if (coil.held[k] || coil.held[k + 1]) continue;  // as the detection: out of the lumen
-      const ShaftProximity near =
-          CatheterShaftGap(model.catheter_shaft, d.catheter.pose, pose.x_m[k], pose.x_m[k + 1], radius, 0.0);
+      const ShaftProximity near = CatheterShaftGap(model.catheter_shaft, d.catheter.pose, pose.x_m[k],
+                                                   pose.x_m[k + 1], radius, 0.0, CatheterMouthDepth(model, radius));
       if (near.found) out.max_catheter_penetration_m = std::max(out.max_catheter_penetration_m, -near.gap_m);
     }
   }

@@ -73,9 +73,9 @@ PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data);
 // normal from the shaft's axis to the segment. Only the part of the segment
 // behind the mouth's plane is measured (the open end is no obstacle).
 // `found` is false where the segment lies wholly in front of the mouth, where
-// an end of it lies in the lumen (within outer radius - 2 radius_m of the
-// axis, behind the mouth: the wire coming out), or beyond `reach_m` of the
-// surface.
+// an end of it lies in the lumen at the mouth (no more than `mouth_m` behind
+// it, within outer radius - 2 radius_m of the axis: the wire coming out), or
+// beyond `reach_m` of the surface.
 struct ShaftProximity {
   bool found = false;
   double gap_m = 0.0;
@@ -83,6 +83,10 @@ struct ShaftProximity {
   Vec3 normal = Vec3::UnitX();
 };
 ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& catheter, const Vec3& p,
-                                const Vec3& q, double radius_m, double reach_m);
+                                const Vec3& q, double radius_m, double reach_m, double mouth_m);
+// How far behind the mouth a wire end on the axis counts as coming out (m):
+// a wire diameter, or the farthest a node released in a step can stand
+// there at its start (the push speed's limit times h), whichever is larger.
+double CatheterMouthDepth(const SimModel& model, double radius_m);
 
 }  // namespace coilsim::physics

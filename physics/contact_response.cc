@@ -535,7 +535,7 @@ void MeasurePenetration(const SimModel& model, SimData* data) {
       }
     } else if (c.kind == ContactKind::kCatheter) {
       const ShaftProximity near = CatheterShaftGap(model.catheter_shaft, d.catheter.pose, pose.x_m[c.element],
-                                                   pose.x_m[c.element + 1], radius, 0.0);
+                                                   pose.x_m[c.element + 1], radius, 0.0, CatheterMouthDepth(model, radius));
       if (near.found) stats.max_catheter_penetration_m = std::max(stats.max_catheter_penetration_m, -near.gap_m);
     } else {
       const CoilPose& other = c.kind == ContactKind::kSelf ? pose : d.coils[c.other_coil].pose;

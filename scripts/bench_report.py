@@ -1085,12 +1085,19 @@ bit; the report's verdicts tested):
     600 steps of the gesture (its settling, 3.5 um), `ended jammed`. Kept, off by default: slower over the
     directions, one embolization of five ending jammed, and every trajectory of the tables of record
     would change.
+  - A second review then narrowed the lumen rule to the mouth (no deeper behind it than a wire diameter
+    or the push limit times h: deeper in, a node near the axis is inside the shaft, and the rule had
+    hidden it from the detection and the survey alike), gave it 0.1 um for round-off (a tilted axis puts
+    held nodes 1e-19 m off it), required the shaft to be twice the wire, and took the normal of a
+    segment on the axis across both the axis and the segment (along the segment it removed nothing).
+    The shipped shaft-on run is the same to the bit after these.
 - **Short elements** (found while writing the shaft's tests): where elements are shorter than the wire
   is thick (a planning run of a short coil with the case's 200 elements), a straight wire's next-but-one
   segments overlap by construction and were contacts: a 16 mm helical coil of 64 elements in free
   space, contacts on, stayed straight. Segments less than a diameter apart along the coil are no
-  contact now (`DetectCollisions.ShortElementsOfOneWireAreNoContact`); elements of d or longer (every
-  shipped case) never meet the rule, so every trajectory of this report is unchanged.
+  contact now (`DetectCollisions.ShortElementsOfOneWireAreNoContact`; 2 % of slack above d, since on a
+  bend the chord falls short of the arc); elements of 1.02 d or longer (every shipped case) never meet
+  the rule, so every trajectory of this report is unchanged.
 - **The report's verdicts tested** (`tests/bench/bench_report_test.py`, in ctest): the target lines on
   synthetic bench directories whose answers are known. The replay of a session log counts its jams as a
   batch run does (`jammed_steps`, `jammed_at_end_steps`).

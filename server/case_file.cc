@@ -264,8 +264,9 @@ bool ParseCase(const json& j, const std::string& base_dir, Case* out, std::strin
   // The shaft is an obstacle of the contact stages, and the wire runs inside it.
   if (r.ok() && shaft.obstacle && !cp.enabled) r.Fail("case.catheter.obstacle needs contact.enabled");
   for (size_t i = 0; r.ok() && shaft.obstacle && i < c.model.coils.size(); ++i) {
-    if (!(2.0 * shaft.outer_radius_m > c.model.coils[i].spec.primary_diameter_m)) {
-      r.Fail("case.catheter.outer_diameter_mm must exceed the primary diameter of coils[" + std::to_string(i) + "]");
+    if (!(2.0 * shaft.outer_radius_m > 2.0 * c.model.coils[i].spec.primary_diameter_m)) {
+      r.Fail("case.catheter.outer_diameter_mm must exceed twice the primary diameter of coils[" + std::to_string(i) +
+             "] (the wire runs inside it)");
     }
   }
 

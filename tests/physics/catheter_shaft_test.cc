@@ -19,6 +19,7 @@ namespace coilsim::physics {
 namespace {
 
 constexpr double kWireRadius = 0.127e-3;  // m, a 10 coil
+constexpr double kMouth = 2.0 * kWireRadius;  // m, how far behind the mouth a wire end on the axis is coming out
 
 CatheterShaft Shaft() {
   CatheterShaft shaft;
@@ -34,24 +35,24 @@ TEST(CatheterShaft, GapIsTheDistanceToTheAxisLessBothRadii) {
   const CatheterPose tip;  // origin, +z
   const double inf = std::numeric_limits<double>::infinity();
   // Across the shaft at z = -2 mm, 0.5 mm from the axis along y.
-  ShaftProximity a = CatheterShaftGap(shaft, tip, Vec3(-1e-3, 0.5e-3, -2e-3), Vec3(1e-3, 0.5e-3, -2e-3), kWireRadius, inf);
+  ShaftProximity a = CatheterShaftGap(shaft, tip, Vec3(-1e-3, 0.5e-3, -2e-3), Vec3(1e-3, 0.5e-3, -2e-3), kWireRadius, inf, kMouth);
   ASSERT_TRUE(a.found);
   EXPECT_NEAR(a.gap_m, 0.5e-3 - 0.3e-3 - kWireRadius, 1e-15);
   EXPECT_NEAR(a.s, 0.5, 1e-12);
   EXPECT_NEAR(a.t, 0.8, 1e-12);  // 8 mm of the 10 from the shaft's back end
   EXPECT_LT((a.normal - Vec3::UnitY()).norm(), 1e-12);
   // Into it: an overlap, the normal still out from the axis.
-  a = CatheterShaftGap(shaft, tip, Vec3(-1e-3, 0.2e-3, -5e-3), Vec3(1e-3, 0.2e-3, -5e-3), kWireRadius, inf);
+  a = CatheterShaftGap(shaft, tip, Vec3(-1e-3, 0.2e-3, -5e-3), Vec3(1e-3, 0.2e-3, -5e-3), kWireRadius, inf, kMouth);
   ASSERT_TRUE(a.found);
   EXPECT_NEAR(a.gap_m, 0.2e-3 - 0.3e-3 - kWireRadius, 1e-15);
   EXPECT_LT((a.normal - Vec3::UnitY()).norm(), 1e-12);
   // Along it, 0.6 mm off along x.
-  a = CatheterShaftGap(shaft, tip, Vec3(0.6e-3, 0.0, -3e-3), Vec3(0.6e-3, 0.0, -2e-3), kWireRadius, inf);
+  a = CatheterShaftGap(shaft, tip, Vec3(0.6e-3, 0.0, -3e-3), Vec3(0.6e-3, 0.0, -2e-3), kWireRadius, inf, kMouth);
   ASSERT_TRUE(a.found);
   EXPECT_NEAR(a.gap_m, 0.6e-3 - 0.3e-3 - kWireRadius, 1e-15);
   EXPECT_LT((a.normal - Vec3::UnitX()).norm(), 1e-12);
   // Beyond the reach: not found.
-  EXPECT_FALSE(CatheterShaftGap(shaft, tip, Vec3(0.6e-3, 0.0, -3e-3), Vec3(0.6e-3, 0.0, -2e-3), kWireRadius, 0.1e-3)
+  EXPECT_FALSE(CatheterShaftGap(shaft, tip, Vec3(0.6e-3, 0.0, -3e-3), Vec3(0.6e-3, 0.0, -2e-3), kWireRadius, 0.1e-3, kMouth)
                    .found);
 }
 
@@ -65,25 +66,33 @@ TEST(CatheterShaft, TheMouthIsOpen) {
   const Vec3 z = CatheterAxis(tip), x = z.unitOrthogonal();
   const Vec3& o = tip.tip_position_m;
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_FALSE(CatheterShaftGap(shaft, tip, o + 0.05e-3 * z, o + 0.3e-3 * z, kWireRadius, inf).found);
-  EXPECT_FALSE(CatheterShaftGap(shaft, tip, o + 0.1e-3 * z + 0.2e-3 * x, o + 0.4e-3 * z + 0.2e-3 * x, kWireRadius, inf)
+  EXPECT_FALSE(CatheterShaftGap(shaft, tip, o + 0.05e-3 * z, o + 0.3e-3 * z, kWireRadius, inf, kMouth).found);
+  EXPECT_FALSE(CatheterShaftGap(shaft, tip, o + 0.1e-3 * z + 0.2e-3 * x, o + 0.4e-3 * z + 0.2e-3 * x, kWireRadius, inf, kMouth)
                    .found);
   // The same segment moved 0.1 mm behind the mouth's plane is against the shaft.
   const ShaftProximity behind =
-      CatheterShaftGap(shaft, tip, o - 0.1e-3 * z + 0.5e-3 * x, o - 0.4e-3 * z + 0.5e-3 * x, kWireRadius, inf);
+      CatheterShaftGap(shaft, tip, o - 0.1e-3 * z + 0.5e-3 * x, o - 0.4e-3 * z + 0.5e-3 * x, kWireRadius, inf, kMouth);
   ASSERT_TRUE(behind.found);
   EXPECT_NEAR(behind.gap_m, 0.5e-3 - 0.3e-3 - kWireRadius, 1e-15);
   EXPECT_LT((behind.normal - x).norm(), 1e-9);
   // Across the mouth's plane beside the rim: the part behind the plane is
   // against the shaft's side (0.35 mm from the axis: 0.077 mm into it).
   const ShaftProximity rim =
-      CatheterShaftGap(shaft, tip, o + 0.2e-3 * z + 0.35e-3 * x, o - 0.2e-3 * z + 0.35e-3 * x, kWireRadius, inf);
+      CatheterShaftGap(shaft, tip, o + 0.2e-3 * z + 0.35e-3 * x, o - 0.2e-3 * z + 0.35e-3 * x, kWireRadius, inf, kMouth);
   ASSERT_TRUE(rim.found);
   EXPECT_NEAR(rim.gap_m, 0.35e-3 - 0.3e-3 - kWireRadius, 1e-15);
   EXPECT_GE(rim.s, 0.5 - 1e-12);  // on the part behind the plane
   // A wire coming out: an end on the axis behind the mouth (where a node
   // released in the step stood at its start), the other out and aside.
-  EXPECT_FALSE(CatheterShaftGap(shaft, tip, o - 0.005e-3 * z, o + 0.1e-3 * z + 0.2e-3 * x, kWireRadius, inf).found);
+  EXPECT_FALSE(CatheterShaftGap(shaft, tip, o - 0.005e-3 * z, o + 0.1e-3 * z + 0.2e-3 * x, kWireRadius, inf, kMouth).found);
+  // Deeper in, an end on the axis is inside the shaft: measured, R + r deep,
+  // pushed out across both the axis and the segment.
+  const ShaftProximity inside =
+      CatheterShaftGap(shaft, tip, o - 2e-3 * z, o - 2e-3 * z + 0.4e-3 * x, kWireRadius, inf, kMouth);
+  ASSERT_TRUE(inside.found);
+  EXPECT_NEAR(inside.gap_m, -0.3e-3 - kWireRadius, 1e-12);
+  EXPECT_LT(std::abs(inside.normal.dot(z)), 1e-9);
+  EXPECT_LT(std::abs(inside.normal.dot(x)), 1e-9);
 }
 
 SimModel FreeCoil(RestShapeKind kind, double length_m, bool shaft_obstacle) {
@@ -107,8 +116,8 @@ SimModel FreeCoil(RestShapeKind kind, double length_m, bool shaft_obstacle) {
 // stands, measured apart from the code under test: 17 points along each
 // segment against the closed-form tube of the shaft (axis from the tip back
 // over its length, outer radius R: a point at depth 0..L behind the mouth and
-// rho from the axis overlaps by R + r - rho, unless it is in the lumen,
-// rho <= R - 2r, where the wire comes out).
+// rho from the axis overlaps by R + r - rho, unless it is in the lumen at
+// the mouth, depth <= 2r and rho <= R - 2r, where the wire comes out).
 double SampledOverlap(const CoilData& coil, const CatheterPose& tip) {
   const CatheterShaft shaft = Shaft();
   const Vec3 z = CatheterAxis(tip);
@@ -120,7 +129,7 @@ double SampledOverlap(const CoilData& coil, const CatheterPose& tip) {
       const double depth = -x.dot(z);
       if (depth < 0.0 || depth > shaft.length_m) continue;
       const double rho = (x + depth * z).norm();
-      if (rho <= shaft.outer_radius_m - 2.0 * kWireRadius) continue;
+      if (depth <= kMouth && rho <= shaft.outer_radius_m - 2.0 * kWireRadius + 1e-7) continue;
       worst = std::max(worst, shaft.outer_radius_m + kWireRadius - rho);
     }
   }
