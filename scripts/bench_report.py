@@ -1090,7 +1090,11 @@ bit; the report's verdicts tested):
     hidden it from the detection and the survey alike), gave it 0.1 um for round-off (a tilted axis puts
     held nodes 1e-19 m off it), required the shaft to be twice the wire, and took the normal of a
     segment on the axis across both the axis and the segment (along the segment it removed nothing).
-    The shipped shaft-on run is the same to the bit after these.
+    The shipped first-coil shaft-on run is the same to the bit after these; the shipped embolization with
+    the shaft is not: it differs from 9.46 s on (one sweep more in one step of the second coil), and its
+    last coil then jams for good at 26.7 mm (2827 jammed steps, the survey up to 55 um, the shaft 2.5 um).
+    Among fixed detached coils the shaft is not robust (two of six embolization runs with it end jammed):
+    it is meant for the first coil.
 - **Short elements** (found while writing the shaft's tests): where elements are shorter than the wire
   is thick (a planning run of a short coil with the case's 200 elements), a straight wire's next-but-one
   segments overlap by construction and were contacts: a 16 mm helical coil of 64 elements in free
