@@ -39,4 +39,22 @@ Vec3 HeldPosition(const CatheterState& c, double arc_m);
 // Material frame of a coil node held in the catheter.
 Quat HeldFrame(const CatheterState& c);
 
+// Closest approach of the segment p-q (a capsule of radius `radius_m`) to the
+// catheter's shaft where `catheter` stands: the surface gap (m, < 0: overlap),
+// the segment's parameter there and the shaft's (1 at the tip), the unit
+// normal from the shaft's axis to the segment. Only the part of the segment
+// behind the mouth's plane is measured (the open end is no obstacle).
+// `found` is false where the segment lies wholly in front of the mouth, where
+// an end of it lies in the lumen at the mouth (no more than `mouth_m` behind
+// it, within outer radius - 2 radius_m of the axis: the wire coming out), or
+// beyond `reach_m` of the surface.
+struct ShaftProximity {
+  bool found = false;
+  double gap_m = 0.0;
+  double s = 0.0, t = 0.0;
+  Vec3 normal = Vec3::UnitX();
+};
+ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& catheter, const Vec3& p,
+                                const Vec3& q, double radius_m, double reach_m, double mouth_m);
+
 }  // namespace coilsim::physics

@@ -56,7 +56,7 @@ double WallGap(const SimModel& model, SimData* data, int element, int max_triang
 // Independent check of a pose (not part of the step): the largest wall and
 // coil-coil overlaps (m, >= 0) over every free segment of the active coil and
 // every non-adjacent pair of its free segments (and against detached coils
-// and the catheter's shaft, CatheterShaftGap),
+// and the catheter's shaft, CatheterShaftGap in physics/catheter.h),
 // whether or not they were contacts. The wall is taken displaced by this
 // step's loads (WallIndentation).
 struct PenetrationSurvey {
@@ -67,23 +67,6 @@ struct PenetrationSurvey {
 };
 PenetrationSurvey SurveyPenetration(const SimModel& model, SimData* data);
 
-// Closest approach of the segment p-q (a capsule of radius `radius_m`) to the
-// catheter's shaft where `catheter` stands: the surface gap (m, < 0: overlap),
-// the segment's parameter there and the shaft's (1 at the tip), the unit
-// normal from the shaft's axis to the segment. Only the part of the segment
-// behind the mouth's plane is measured (the open end is no obstacle).
-// `found` is false where the segment lies wholly in front of the mouth, where
-// an end of it lies in the lumen at the mouth (no more than `mouth_m` behind
-// it, within outer radius - 2 radius_m of the axis: the wire coming out), or
-// beyond `reach_m` of the surface.
-struct ShaftProximity {
-  bool found = false;
-  double gap_m = 0.0;
-  double s = 0.0, t = 0.0;
-  Vec3 normal = Vec3::UnitX();
-};
-ShaftProximity CatheterShaftGap(const CatheterShaft& shaft, const CatheterPose& catheter, const Vec3& p,
-                                const Vec3& q, double radius_m, double reach_m, double mouth_m);
 // How far behind the mouth a wire end on the axis counts as coming out (m):
 // a wire diameter, or the farthest a node released in a step can stand
 // there at its start (the push speed's limit times h), whichever is larger.
